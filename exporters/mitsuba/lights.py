@@ -49,7 +49,7 @@ class LightsMixin:
     def emit_color(self, name: str, v) -> E | None:
         v = self.resolve_tex(v)
         if isinstance(v, TextureRef) and v.name in getattr(self, "inline_tex", ()) and v.name in self.tex_ids:
-            e = self.mw.texture(self.scene.textures[v.name], self.tex_ids[v.name])
+            e = self.tw.texture(self.scene.textures[v.name], self.tex_ids[v.name])
             if e is not None:
                 e.attrs = {"type": e.attrs["type"], "name": self.out.name(name), "id": e.attrs["id"]}
                 return e

@@ -22,6 +22,7 @@ from .geometry import GeometryMixin
 from .lights import LightsMixin
 from ...core.assets import Assets
 from .materials import MaterialWriter
+from .textures import TextureWriter
 from .xmlout import E, Out, record_element
 
 _V3_INTEGRATORS = {"path", "volpath", "volpathmis", "direct", "ptracer", "aov", "depth", "moment", "stokes"}
@@ -82,6 +83,7 @@ class SceneWriter(LightsMixin, GeometryMixin):
         self.mesh_refs: dict = {}
         self.assets = Assets(path, self.options, relative=True)
         self.mw = MaterialWriter(self)
+        self.tw = TextureWriter(self)
         if options.get("mesh_format") == "inline" and scene.meshes:
             report.warn("unsupported-feature", "Mitsuba has no inline meshes: binary PLY files written instead")
 
@@ -133,7 +135,7 @@ class SceneWriter(LightsMixin, GeometryMixin):
             self.claim(name, self.mat_ids)
         self.inline_tex = self.emitter_textures()
         for name in sorted(s.textures):
-            e = self.mw.texture(s.textures[name], self.tex_ids[name])
+            e = self.tw.texture(s.textures[name], self.tex_ids[name])
             if e is not None and name in self.inline_tex:
                 continue        # written inside its emitter (see emit_color)
             if e is None:
