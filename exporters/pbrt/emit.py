@@ -93,9 +93,37 @@ def _is_number(x) -> bool:
     return isinstance(x, (int, float, np.number)) and not isinstance(x, bool)
 
 
-def spectrum_param(pl: ParamList, name: str, value, report=None, what="", location=None, float_ok=False):
-    """Write a canonical spectrum-valued Value as the right pbrt type; False if not expressible."""
+def v3_albedo_rgb(value, report=None, what="", location=None):
+    """A sampled reflectance spectrum as the linear sRGB pbrt-v3 must be given, else ``value``.
+
+    pbrt-v3's (default) RGB build turns a sampled spectrum into RGB with no white balance
+    (``RGBSpectrum::FromSampled``: XYZ under the equal-energy illuminant E, then XYZToRGB), so a
+    flat unit reflectance becomes (1.205, 0.948, 0.909): 1.2x red per diffuse bounce.  Mitsuba's
+    RGB variants, like the canonical scene, read a reflectance spectrum under D65 (flat white
+    stays white; emission spectra are not balanced in either, so those stay spectra).
+    Measured: mitsuba-cbox (Mitsuba 3) -> pbrt-v3 at 64 px 32 spp, 27.1 dB (mean x1.20 red)
+    -> 35.0 dB (x1.00) with only the Kd spectra written so; floor 35.1."""
+    if _sampled(value):
+        from ...core.formulas import spectra
+        if report is not None:
+            report.warn("approximated-spectrum", f"{what}: reflectance spectrum written as its D65 RGB for "
+                                                 "pbrt-v3 (its RGB build reads spectra without white balance)",
+                        location)
+        return tuple(spectra.to_rgb(value, "reflectance"))
+    return value
+
+
+def _sampled(value) -> bool:
+    return isinstance(value, Spectrum) and len(value.wavelengths) > 0
+
+
+def spectrum_param(pl: ParamList, name: str, value, report=None, what="", location=None, float_ok=False,
+                   albedo=False):
+    """Write a canonical spectrum-valued Value as the right pbrt type; False if not expressible.
+    ``albedo``: the value is a reflectance (see :func:`v3_albedo_rgb`, pbrt-v3 only)."""
     v4 = pl.version == "pbrt-v4"
+    if albedo and not v4:
+        value = v3_albedo_rgb(value, report, what or name, location)
     if isinstance(value, TextureRef):
         pl.texture(name, value.name)
     elif isinstance(value, tuple) and len(value) == 3 and all(_is_number(x) for x in value):

@@ -72,7 +72,7 @@ class MaterialWriter:
     def _color(self, pl, name, value, default=None):
         if value is None or value == default:
             return
-        ok = spectrum_param(pl, name, value, self.w.report, name)
+        ok = spectrum_param(pl, name, value, self.w.report, name, albedo=True)
         if ok is False:
             return
 
@@ -161,7 +161,7 @@ class MaterialWriter:
                 if v4:
                     self.warn("approximated-material", f"material {m.name!r}: {key} dropped for pbrt-v4")
                 else:
-                    spectrum_param(pl, pn, val)
+                    spectrum_param(pl, pn, val, self.w.report, pn, albedo=True)
             return t, pl
         if kind == "conductor":
             if p.get("preset") == "none" and not v4:

@@ -26,7 +26,7 @@ def texture_statement(w, t) -> str:
         if t.value_type == "float" and not isinstance(v, tuple):
             float_param(pl, name, v)
         else:
-            spectrum_param(pl, name, v, w.report, "texture")
+            spectrum_param(pl, name, v, w.report, f"texture {t.name!r} {name}", albedo=True)
 
     cls = _CLASS.get(t.kind, t.kind)
     if t.kind == "image":

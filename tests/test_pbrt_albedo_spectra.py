@@ -1,0 +1,56 @@
+"""A reflectance spectrum reaches pbrt-v3 as the colour the canonical scene means.
+
+pbrt-v3's RGB build converts a sampled spectrum with no white balance (XYZ under illuminant E),
+so a flat white written as a spectrum renders (1.205, 0.948, 0.909): mitsuba-cbox -> pbrt-v3 was
+1.2x too red (27.1 dB, floor 35.1). The writer now gives pbrt-v3 a reflectance spectrum as its
+D65 RGB (what Mitsuba's RGB variants and the canonical scene read); emission spectra stay spectra.
+"""
+import re
+
+import numpy as np
+
+from pbr_bridge.core import pipeline
+from pbr_bridge.core.report import Report
+
+XML = """<scene version="3.0.0">
+  <integrator type="path"><integer name="max_depth" value="2"/></integrator>
+  <sensor type="perspective"><float name="fov" value="20"/>
+    <transform name="to_world"><lookat origin="0,0,5" target="0,0,0" up="0,1,0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/></film>
+  </sensor>
+  <bsdf type="diffuse" id="grey"><spectrum name="reflectance" value="400:0.5, 700:0.5"/></bsdf>
+  <shape type="rectangle"><transform name="to_world"><scale value="4"/></transform><ref id="grey"/></shape>
+  <emitter type="constant"><spectrum name="radiance" value="400:1, 700:1"/></emitter>
+</scene>"""
+
+
+def _convert(tmp_path, target):
+    src = tmp_path / "grey.xml"
+    src.write_text(XML)
+    rep = Report()
+    out = tmp_path / target / "scene.pbrt"
+    out.parent.mkdir()
+    pipeline.write_scene(pipeline.read_file(str(src), Report()), str(out), target, rep)
+    return out, out.read_text(), " ".join(str(w) for w in rep.warnings)
+
+
+def test_pbrt_v3_gets_the_d65_rgb_of_a_reflectance_spectrum(tmp_path):
+    _, text, warnings = _convert(tmp_path, "pbrt-v3")
+    kd = np.array([float(x) for x in re.search(r'"rgb Kd" \[ ([-\d. e]+) \]', text).group(1).split()])
+    assert np.allclose(kd, 0.5, atol=2e-3)          # not the E-balanced (0.60, 0.47, 0.45)
+    assert "reflectance spectrum" in warnings
+
+
+def test_pbrt_v4_keeps_the_spectrum(tmp_path):
+    _, text, _ = _convert(tmp_path, "pbrt-v4")
+    assert '"spectrum reflectance" [ 400 0.5 700 0.5 ]' in text
+
+
+def test_rs_pbrt_renders_the_flat_grey_grey(tmp_path):
+    from bench.render import render_file
+    out, _, _ = _convert(tmp_path, "pbrt-v3")
+    img = render_file(str(out), "rs_pbrt", 16, 16, 16, 0)
+    c = img[4:12, 4:12].reshape(-1, 3).mean(0)
+    # the E-balanced constant sky times a grey plate: red/blue ratio as Mitsuba's RGB render
+    # (1.205/0.909 = 1.33 from the light alone), not 1.77 (the light's tint twice)
+    assert 1.2 < c[0] / c[2] < 1.45, c
