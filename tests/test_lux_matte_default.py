@@ -57,3 +57,23 @@ def test_reader_stores_luxcore_matte_default(tmp_path):
     (tmp_path / "m.cfg").write_text("scene.file = m.scn\n")
     s = pipeline.read_file(str(tmp_path / "m.cfg"), Report())
     assert s.materials["m"].params["reflectance"] == (0.75, 0.75, 0.75)
+
+
+def test_luxcore_roughmatte_without_kd_renders_as_kd_0_75(tmp_path):
+    """roughmatte's kd default is LuxCore's 0.75 as well (measured: without kd 0.5154, kd 0.75
+    0.5145, kd 0.5 0.3434: Oren-Nayar darkens at normal view, so compare with kd 0.75 written)."""
+    from render import render_file
+    out = []
+    for extra in ("", "scene.materials.m.kd = 0.75 0.75 0.75\n", "scene.materials.m.kd = 0.5 0.5 0.5\n"):
+        (tmp_path / "s.scn").write_text(SCENE.format(t="roughmatte") + extra)
+        (tmp_path / "s.cfg").write_text(f'scene.file = "{tmp_path / "s.scn"}"\nfilm.width = 8\nfilm.height = 8\n'
+                                        'renderengine.type = "PATHCPU"\npath.pathdepth.total = 2\n')
+        out.append(render_file(str(tmp_path / "s.cfg"), "luxcore", 8, 8, spp=16, threads=1).mean())
+    assert abs(out[0] - out[1]) < 0.01 and abs(out[0] - out[2]) > 0.1, out
+
+
+def test_reader_stores_luxcore_roughmatte_default(tmp_path):
+    (tmp_path / "m.scn").write_text(SCENE.format(t="roughmatte") + "\n")
+    (tmp_path / "m.cfg").write_text("scene.file = m.scn\n")
+    s = pipeline.read_file(str(tmp_path / "m.cfg"), Report())
+    assert s.materials["m"].params["reflectance"] == (0.75, 0.75, 0.75)

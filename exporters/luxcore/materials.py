@@ -26,7 +26,8 @@ LUX_DEFAULTS = {
     # LuxCore's matte kd defaults to 0.75, not 0.5 (measured: a matte plane without kd under a
     # constantinfinite of 1 renders 0.7475; with kd 0.5, 0.5004): Mitsuba's implied 0.5 walls of
     # veach-mis rendered 1.5x too bright (LuxCore 22.73 -> 25.74 dB with kd written)
-    "matte": {"reflectance": (0.75, 0.75, 0.75)}, "roughmatte": {},
+    # roughmatte the same (measured: 0.5154 without kd, 0.5145 with kd 0.75)
+    "matte": {"reflectance": (0.75, 0.75, 0.75)}, "roughmatte": {"reflectance": (0.75, 0.75, 0.75)},
     "mattetranslucent": {"reflectance": 0.5, "transmittance": 0.5},
     "roughmattetranslucent": {"reflectance": 0.5, "transmittance": 0.5},
     "mirror": {}, "mix": {"weight": 0.5}, "disney": {},

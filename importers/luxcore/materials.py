@@ -15,9 +15,11 @@ from .names import LUX_METAL_TO_PRESET
 #: LuxCore type -> (canonical kind, {luxcore key: canonical param}, source defaults written explicitly)
 SIMPLE = {
     # a matte without kd renders at LuxCore's 0.75, not the canonical 0.5 (measured with pyluxcore,
-    # the writer's counterpart: exporters/luxcore/materials.py)
+    # the writer's counterpart: exporters/luxcore/materials.py); roughmatte too (measured: without
+    # kd 0.5154 under a constantinfinite of 1, with kd 0.75 0.5145, with kd 0.5 0.3434;
+    # tests/test_lux_matte_default.py)
     "matte": ("diffuse", {"kd": "reflectance"}, {"reflectance": (0.75, 0.75, 0.75)}),
-    "roughmatte": ("diffuse", {"kd": "reflectance"}, {}),
+    "roughmatte": ("diffuse", {"kd": "reflectance"}, {"reflectance": (0.75, 0.75, 0.75)}),
     "mirror": ("conductor", {"kr": "specular_reflectance"}, {"preset": "none"}),
     "glass": ("dielectric", {"kr": "specular_reflectance", "kt": "specular_transmittance",
                              "interiorior": "int_ior", "exteriorior": "ext_ior",
