@@ -109,3 +109,51 @@ def test_gulbrandsen_domain_covers_the_presets_and_keeps_r_outside_it():
         assert np.allclose(n2[inside], eta[inside], rtol=1e-9) and np.allclose(k2[inside], k[inside], rtol=1e-7, atol=2e-7)
     r, g = F.eta_k_to_gulbrandsen(0.01, 0.0)            # not a metal: g clipped, r kept
     assert g == 1.0 and F.conductor_r0(*F.gulbrandsen_to_eta_k(r, g)) == pytest.approx(r, abs=1e-12)
+
+
+# --- scaled_conductor_eta_k: Mitsuba's specular_reflectance folded into eta/k -------------------
+
+VEACH_ETA, VEACH_K = np.array([0.200438, 0.924033, 1.10221]), np.array([3.91295, 2.45285, 2.14219])
+_X, _W = np.polynomial.legendre.leggauss(64)
+_MU, _WMU = 0.5 * (_X + 1), 0.5 * (_X + 1) * _W
+
+
+def _weighted_rms(n, k, target):
+    return np.sqrt(np.sum(_WMU * (F.conductor_reflectance(_MU, n, k) - target) ** 2))
+
+
+@pytest.mark.parametrize("scale", [0.05, 0.3, 0.7, 0.95])
+def test_scaled_conductor_keeps_r0_and_is_the_best_of_its_family(scale):
+    n2, k2, rms, alb = (np.asarray(v) for v in F.scaled_conductor_eta_k(VEACH_ETA, VEACH_K, scale))
+    assert np.allclose(F.conductor_r0(n2, k2), scale * np.asarray(F.conductor_r0(VEACH_ETA, VEACH_K)),
+                       rtol=1e-9)
+    for c in range(3):
+        target = scale * F.conductor_reflectance(_MU, VEACH_ETA[c], VEACH_K[c])
+        assert rms[c] == pytest.approx(_weighted_rms(n2[c], k2[c], target), rel=1e-9, abs=1e-12)
+        # no member of the same-R0 family on a fine independent grid is better (beyond 1e-4)
+        r = scale * F.conductor_r0(VEACH_ETA[c], VEACH_K[c])
+        sr = math.sqrt(r)
+        for n in np.geomspace((1 - sr) / (1 + sr), (1 + sr) / (1 - sr), 400):
+            k = math.sqrt(max(r * (n + 1) ** 2 - (n - 1) ** 2, 0) / (1 - r))
+            assert _weighted_rms(n, k, target) >= rms[c] - 1e-4
+        # and it beats keeping Gulbrandsen's edge tint (the Lux writers' rule)
+        g = F.eta_k_to_gulbrandsen(VEACH_ETA[c], VEACH_K[c])[1]
+        gn, gk = F.gulbrandsen_to_eta_k(r, g)
+        assert rms[c] <= _weighted_rms(gn, gk, target) + 1e-12
+
+
+def test_scaled_conductor_figures_of_the_docstring():
+    n2, k2, rms, alb = (np.asarray(v) for v in F.scaled_conductor_eta_k(VEACH_ETA, VEACH_K, 0.3))
+    assert np.all(k2 == 0.0)                                   # the dielectric end of the family
+    assert np.allclose(rms, [0.0548, 0.0734, 0.0775], atol=5e-4)
+    assert np.allclose(alb, [0.072, 0.178, 0.224], atol=2e-3)
+
+
+def test_scaled_conductor_edges():
+    assert F.scaled_conductor_eta_k(0.2, 3.9, 1.0) == (0.2, 3.9, 0.0, 0.0)
+    n, k, rms, alb = F.scaled_conductor_eta_k(0.2, 3.9, 0.0)   # no reflection at all
+    assert F.conductor_r0(n, k) == pytest.approx(0.0, abs=1e-12) and math.isfinite(rms)
+    n, k, _, _ = F.scaled_conductor_eta_k(0.2, 3.9, 5.0)       # beyond 1: clamped, finite
+    assert F.conductor_r0(n, k) == pytest.approx(F.R_MAX, abs=1e-6)
+    out = F.scaled_conductor_eta_k(VEACH_ETA, VEACH_K, np.array([0.3, 1.0, 0.5]))
+    assert out[0][1] == VEACH_ETA[1] and isinstance(out[0], np.ndarray)

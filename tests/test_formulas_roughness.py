@@ -101,3 +101,43 @@ def test_blinn_and_luxrender_metal_pairs():
                        r, rtol=1e-9)
     # the Walter et al. relation: Blinn exponent 1/r
     assert R.luxrender_metal_roughness_to_alpha(0.1) == pytest.approx(R.blinn_exponent_to_alpha(10.0))
+
+
+def _cdf_beckmann(t, a):          # share of projected microfacet normals with tan^2 <= t
+    return 1.0 - np.exp(-t / (a * a))
+
+
+def _cdf_ggx(t, a):
+    return t / (a * a + t)
+
+
+@pytest.mark.parametrize("q", [0.25, 0.5, 0.72, 0.9])
+def test_beckmann_to_ggx_keeps_the_quantile_cone(q):
+    for ab in (0.01, 0.05, 0.3, 1.0):
+        ag = R.beckmann_to_ggx_alpha(ab, q)
+        t = -ab * ab * math.log1p(-q)                 # Beckmann's q-cone
+        assert _cdf_ggx(t, ag) == pytest.approx(q, rel=1e-12)
+        assert R.ggx_to_beckmann_alpha(ag, q) == pytest.approx(ab, rel=1e-12)
+    assert R.beckmann_to_ggx_alpha(0.1) == pytest.approx(0.1 * math.sqrt(math.log(2)), rel=1e-12)
+
+
+def test_beckmann_cdf_is_the_projected_distribution():
+    # numerically integrate D(h) cos sin over theta and compare with the closed forms the
+    # mapping rests on (both distributions, alpha 0.05 and 0.8)
+    th = np.linspace(0.0, math.pi / 2 - 1e-7, 400001)
+    for a in (0.05, 0.8):
+        t2 = np.tan(th) ** 2
+        for d, cdf in ((np.exp(-t2 / a ** 2) / (math.pi * a * a * np.cos(th) ** 4), _cdf_beckmann),
+                       (1 / (math.pi * a * a * np.cos(th) ** 4 * (1 + t2 / a ** 2) ** 2), _cdf_ggx)):
+            f = d * np.cos(th) * np.sin(th) * 2 * math.pi
+            c = np.concatenate([[0], np.cumsum((f[1:] + f[:-1]) / 2 * np.diff(th))])
+            i = np.searchsorted(t2, a * a)           # at tan^2 = a^2
+            assert c[i] == pytest.approx(cdf(t2[i], a), abs=2e-4)
+
+
+def test_beckmann_to_ggx_domain():
+    assert R.beckmann_to_ggx_alpha(0.0) == 0.0
+    assert R.beckmann_to_ggx_alpha(-1.0) == 0.0
+    assert np.allclose(R.beckmann_to_ggx_alpha(np.array([0.1, 0.2])), [0.083256, 0.166511], atol=1e-6)
+    with pytest.raises(ValueError):
+        R.beckmann_to_ggx_alpha(0.1, 1.0)

@@ -382,3 +382,75 @@ def coated_diffuse_to_additive(r, eta, alpha=0.0, nonlinear: bool = False):
     e2 = float(eta) ** 2
     k = x * tbar * tbar / (e2 * ((1.0 - rint) if not nonlinear else (1.0 - x * rint)))
     return _out(k, r)
+
+
+# --- a conductor times a constant factor, as a plain conductor -----------------------------
+
+def scaled_conductor_eta_k(eta, k, scale, n_mu: int = 64, n_grid: int = 257):
+    """(eta', k') of a plain conductor whose Fresnel reflectance best matches ``scale x F(eta, k)``,
+    for targets whose conductor has no such factor (Mitsuba's ``specular_reflectance`` on
+    ``conductor``/``roughconductor``, Mitsuba 3 docs: "optional factor that can be used to
+    modulate the specular reflection component"; pbrt-v3 ``metal``, pbrt-v4 ``conductor``).
+
+    Rule: per channel, the normal-incidence reflectance is kept exactly,
+    ``R0(eta', k') = scale R0(eta, k)`` (:func:`conductor_r0`), which leaves a one-parameter
+    family ``k'^2 = (R0' (eta'+1)^2 - (eta'-1)^2)/(1 - R0')`` for
+    ``(1 - sqrt R0')/(1 + sqrt R0') <= eta' <= (1 + sqrt R0')/(1 - sqrt R0')`` (k' >= 0); on it
+    eta' minimises the cosine-weighted squared error
+    ``E = int_0^1 (F(mu; eta', k') - scale F(mu; eta, k))^2 2 mu dmu`` (the weight of a
+    direction in the hemispherical albedo), by a geometric grid of ``n_grid`` points over
+    eta' refined three times around the best point (whole arrays; Gauss-Legendre, ``n_mu``
+    nodes).  The factor cannot be matched exactly: ``scale F`` tends to ``scale`` at grazing
+    incidence and every conductor's F to 1.  For scale < 1 the best member is often the
+    dielectric end (k' = 0, the smallest grazing rise for that R0).
+
+    Returns ``(eta', k', rms, albedo_error)`` per channel: ``rms = sqrt(E)`` and the relative
+    error of the hemispherical albedo ``int F 2 mu dmu`` (the warning's figures).
+    E.g. veach-mis's plates (eta 0.2/0.92/1.10, k 3.9/2.5/2.1, scale 0.3): rms 0.055-0.077,
+    albedo +7/+18/+22% (keeping Gulbrandsen's edge tint instead: rms 0.14-0.18, +42-53%).
+    Domain eta, k >= 0, scale >= 0; scale x R0 above ``R_MAX`` is clamped (a factor > 1 cannot
+    be made by a conductor).  Scale 1 returns eta, k unchanged (rms 0)."""
+    n0 = np.asarray(eta, dtype=np.float64)
+    k0 = np.asarray(k, dtype=np.float64)
+    s = np.asarray(scale, dtype=np.float64)
+    n0, k0, s = np.broadcast_arrays(n0, k0, s)
+    shape = n0.shape
+    n0, k0, s = n0.ravel(), k0.ravel(), s.ravel()
+    x, w = np.polynomial.legendre.leggauss(n_mu)
+    mu = 0.5 * (x + 1.0)
+    w = w * mu                                           # 0.5 (dx) * 2 mu
+    target = s[:, None] * conductor_reflectance(mu[None, :], n0[:, None], k0[:, None])
+    r = np.clip(s * np.asarray(conductor_r0(n0, k0)), 0.0, R_MAX)
+    sr = np.sqrt(r)
+    lo = np.maximum((1.0 - sr) / (1.0 + sr), 1e-9)
+    hi = (1.0 + sr) / (1.0 - sr)
+
+    def k_of(n):                                          # k' on the R0' curve
+        rr = r[:, None]
+        return np.sqrt(np.maximum(rr * (n + 1.0) ** 2 - (n - 1.0) ** 2, 0.0) / (1.0 - rr))
+
+    def err(n):                                           # n: (channels, grid)
+        f = conductor_reflectance(mu[None, None, :], n[..., None], k_of(n)[..., None])
+        return ((f - target[:, None, :]) ** 2 * w).sum(-1)
+
+    a, b = np.zeros_like(r), np.ones_like(r)             # in t: eta' = lo (hi/lo)^t
+    ratio = np.log(hi / lo)
+    for grid in (n_grid, 33, 33, 33):
+        t = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, grid)[None, :]
+        e = err(lo[:, None] * np.exp(ratio[:, None] * t))
+        i = np.argmin(e, axis=1)
+        step = (b - a) / (grid - 1)
+        best_t = t[np.arange(len(r)), i]
+        a, b = np.maximum(best_t - step, 0.0), np.minimum(best_t + step, 1.0)
+    n = lo * np.exp(ratio * best_t)
+    kk = k_of(n[:, None])[:, 0]
+    kk = np.where(kk < 1e-6, 0.0, kk)                    # the dielectric end: sqrt of rounding
+    same = np.abs(s - 1.0) < 1e-12                        # no factor: the conductor itself
+    n, kk = np.where(same, n0, n), np.where(same, k0, kk)
+    f = conductor_reflectance(mu[None, :], n[:, None], kk[:, None])
+    rms = np.sqrt(((f - target) ** 2 * w).sum(-1))
+    alb_t = (target * w).sum(-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        alb = np.where(alb_t > 0, (f * w).sum(-1) / np.where(alb_t > 0, alb_t, 1.0) - 1.0, 0.0)
+    out = lambda v: _out(v.reshape(shape), eta if np.ndim(eta) else (scale if np.ndim(scale) else eta))  # noqa: E731
+    return out(n), out(kk), out(rms), out(alb)
