@@ -43,6 +43,33 @@ def _record(group, element, order=-1):
     group.order = order
 
 
+def _luxcore_depths(scene: cs.Scene):
+    """(total, diffuse, glossy, specular) path depths a LuxCore path engine renders the source
+    .cfg with, or None for any other source.  Read from the .cfg again (the LuxCore reader's own
+    parser): the canonical scene keeps only the total, and LuxCore's old ``path.maxdepth`` alone
+    sets every kind to it (slg ``PathTracer::ToProperties``), the defaults being 6/4/4/6."""
+    r = scene.render
+    path = scene.source_path or ""
+    if scene.source_format != "luxcore" or r.integrator != "path" or not path.lower().endswith(".cfg"):
+        return None
+    from .luxcore import common
+    from .luxcore.props import parse_file
+    from .luxcore.reader import LUXCORE_DEPTH_CAPS
+    try:
+        cfg = parse_file(path)
+
+        def num(key, default):
+            return int(common.number(cfg[key])) if key in cfg else default
+        kinds = ("diffuse", "glossy", "specular")
+        if "path.maxdepth" in cfg and not any(f"path.pathdepth.{k}" in cfg for k in ("total",) + kinds):
+            d = num("path.maxdepth", 6)
+            return d, d, d, d
+        return (num("path.pathdepth.total", num("path.maxdepth", 6)),
+                *(num(f"path.pathdepth.{k}", LUXCORE_DEPTH_CAPS[k]) for k in kinds))
+    except Exception:       # an unreadable cfg was already reported by the reader
+        return None
+
+
 # --- the builder ---------------------------------------------------------------
 
 class Builder:
@@ -123,6 +150,7 @@ class Builder:
                 self.report.warn("approximated-camera", f"max depth {r.max_depth}: Cycles renders "
                                  "at least direct lighting")
             p.has_max_depth, p.max_depth = True, int(r.max_depth)
+            self.light_paths(r)
         if r.rr_depth is not None:
             p.has_rr_depth, p.rr_depth = True, int(r.rr_depth)
         if r.filter and r.filter != "none":
@@ -145,6 +173,21 @@ class Builder:
         p.canonical_json = dumps(r)
         p.source_record = dumps(r.sources)
         p.fingerprint = st.fingerprint(st.render_hash(self.bscene), p)
+
+    def light_paths(self, r):
+        """Cycles' per-kind bounce limits, indirect clamp and glossy blur as the source renders:
+        the total for every kind (Cycles' defaults cap diffuse and glossy at 4 and clamp), or
+        LuxCore's own per-kind caps (``formulas.cycles``).  Blender's view only: the walker
+        reads ``max_bounces`` back, these are not exported."""
+        from ..core.formulas import cycles
+        settings = cycles.uniform_bounces(self.bscene.cycles.max_bounces)
+        caps = _luxcore_depths(self.s)
+        if caps is not None:
+            settings, note = cycles.luxcore_caps_to_bounces(self.bscene.cycles.max_bounces, *caps)
+            if note:
+                self.report.warn("approximated-camera", note)
+        for k, v in settings.items():
+            setattr(self.bscene.cycles, k, v)
 
     # --- camera ------------------------------------------------------------
     def camera(self):

@@ -134,3 +134,56 @@ def cycles_to_pixel_filter(filter_type: str, width: float) -> tuple:
     if filter_type == "GAUSSIAN":
         return "gaussian", {"radius": float(width), "sigma": float(width) / 4.0}
     return "blackmanharris", {"radius": float(width)}
+
+
+# --- light paths: per-kind bounce limits -------------------------------------------------
+# Facts: Cycles 5.0 caps a path by kind besides its total (``scene.cycles.diffuse_bounces``,
+# ``glossy_bounces``, ``transmission_bounces``, ``volume_bounces``, ``transparent_max_bounces``;
+# defaults 4 / 4 / 12 / 0 / 8, ``intern/cycles/blender/addon/properties.py``) and, by default,
+# clamps indirect samples at 10 (``sample_clamp_indirect``) and blurs glossy paths after a
+# diffuse bounce (``blur_glossy`` 1.0): both biases that no source renderer applies.
+# LuxCore 2.11 ends a path at a vertex whose BSDF can scatter a kind whose count has reached
+# its cap: ``depth + 1 >= total``, or ``diffuseDepth + 1 >= path.pathdepth.diffuse`` when the
+# BSDF can scatter diffusely, and likewise glossy and specular (slg ``PathDepthInfo::
+# IsLastPathVertex``); and that last vertex samples no light unless it is the first ("I avoid to
+# do DL on the last vertex", slg ``PathTracer::RenderSample``): it adds only the emission its
+# predecessor's BSDF sample hit.  So a cap c >= 2 lets light bounce c - 2 times off its kind
+# (Cycles: 0 bounces = direct lighting only).  Measured: luxcore cornell (all matte, total 5,
+# diffuse cap 4) in Cycles with diffuse_bounces 2 has mean x1.000 of LuxCore's and renders
+# 30.49 dB aligned against floor 30.10 (diffuse_bounces 4: x1.068, 26.61 dB).
+
+def uniform_bounces(max_bounces: int) -> dict:
+    """Cycles light-path settings for a source that caps only the total path length: every
+    per-kind limit at the total (Cycles' defaults 4 diffuse / 4 glossy would cut a Mitsuba or
+    pbrt path short), no indirect clamp, no glossy blur.  Exact (the same paths are traced)."""
+    b = int(max_bounces)
+    return {"diffuse_bounces": b, "glossy_bounces": b, "transmission_bounces": b,
+            "volume_bounces": b, "transparent_max_bounces": max(b, 8),
+            "sample_clamp_indirect": 0.0, "blur_glossy": 0.0}
+
+
+def luxcore_cap_to_bounces(cap: int) -> int:
+    """A LuxCore path depth (total or per kind) -> the bounces light makes: ``max(c - 2, 0)``
+    (the last vertex samples no light; depth 1 and 2 both render direct lighting only)."""
+    return max(int(cap) - 2, 0)
+
+
+def luxcore_caps_to_bounces(max_bounces: int, total: int, diffuse: int, glossy: int, specular: int) -> tuple:
+    """LuxCore path depths (``path.pathdepth.total/diffuse/glossy/specular``) -> (Cycles
+    light-path settings, note), Cycles' total kept at ``max_bounces`` (the canonical depth's):
+    each kind's limit is :func:`luxcore_cap_to_bounces` of the smaller of its cap and the total,
+    never above ``max_bounces``.  Specular (mirror and clear refraction) -> Cycles' transmission
+    limit, a mirror bounce counting as glossy in Cycles.  Note, "" when exact: LuxCore ends the
+    path at a vertex whose BSDF *can* scatter a capped kind (a coated diffuse stops at either
+    cap), Cycles when the sampled kind exceeds its limit, and a path mixing kinds is held to
+    LuxCore's total only through ``max_bounces``; the two agree on purely diffuse or purely
+    glossy surfaces.  Domain: depths >= 1."""
+    tot = int(max_bounces)
+    kinds = {k: min(luxcore_cap_to_bounces(min(v, total)), tot) for k, v in
+             (("diffuse_bounces", diffuse), ("glossy_bounces", glossy), ("transmission_bounces", specular))}
+    out = uniform_bounces(tot)
+    out.update(kinds)
+    capped = [k.split("_")[0] for k, v in kinds.items() if v < tot]
+    note = "" if not capped else ("LuxCore's path depths shown as Cycles' " + "/".join(capped) +
+                                  " bounce limits (LuxCore stops at a surface that can scatter a capped kind)")
+    return out, note
