@@ -42,11 +42,15 @@ def _parser():
                    help="override a Mitsuba <default> value")
     c.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="writer option, e.g. mesh_format=inline, envmap_resolution=256, copy_textures=1")
+    c.add_argument("--skip-missing", action="store_true",
+                   help="import a scene fragment: skip shapes whose mesh file is missing, and (Mitsuba) drop "
+                        "references to undefined ids and properties using undefined $names, each with a warning")
     c.add_argument("--debug", action="store_true", help="show Python tracebacks of internal errors")
     i = sub.add_parser("info", help="what a scene holds, without exporting")
     i.add_argument("input")
     i.add_argument("--json", action="store_true")
     i.add_argument("--search-path", action="append", default=[])
+    i.add_argument("--skip-missing", action="store_true", help="as for convert")
     i.add_argument("--debug", action="store_true")
     sub.add_parser("formats", help="the formats and versions supported, each direction")
     return p
@@ -63,6 +67,9 @@ def _value(text: str):
 
 def _options(args) -> dict:
     opts = {"search_paths": [os.path.abspath(p) for p in args.search_path]}
+    if getattr(args, "skip_missing", False):
+        # skip_missing: the Mitsuba reader's option; skip_missing_meshes: the other readers' one
+        opts["skip_missing"] = opts["skip_missing_meshes"] = True
     for kv in getattr(args, "define", []):
         name, _, value = kv.partition("=")
         opts.setdefault("defaults", {})[name] = value

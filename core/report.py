@@ -27,6 +27,8 @@ WARNING_CODES = {
     "approximated-camera": "a camera feature was approximated",
     "approximated-spectrum": "a spectrum was reduced to RGB",
     "missing-file": "a referenced file was not found",
+    "missing-definition": "an id or $parameter used is defined nowhere (a fragment meant to be included); "
+                          "left out on request (skip_missing)",
     "degenerate-geometry": "degenerate triangles, NaN coordinates or bad indices were removed",
     "degenerate-frame": "a look-at with up parallel to the view direction; another up was chosen",
     "motion-dropped": "a motion transform was kept but not written",

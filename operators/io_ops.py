@@ -58,9 +58,15 @@ class _ImportBase:
                                  "where referenced files are looked for", default="")
     defaults: StringProperty(name="Mitsuba Defaults", description="name=value;name=value overrides of "
                              "<default> values (Mitsuba only)", default="")
+    skip_missing: BoolProperty(name="Skip Missing", description="Import a scene fragment: skip shapes whose "
+                               "mesh file is missing and (Mitsuba) drop references to undefined ids and "
+                               "properties using undefined $names, each with a warning", default=False)
 
     def execute(self, context):
         options = {"search_paths": [p for p in self.search_paths.split(";") if p]}
+        if self.skip_missing:
+            # skip_missing: the Mitsuba reader's option; skip_missing_meshes: the other readers' one
+            options["skip_missing"] = options["skip_missing_meshes"] = True
         if self.defaults:
             options["defaults"] = dict(kv.split("=", 1) for kv in self.defaults.split(";") if "=" in kv)
         report = Report()

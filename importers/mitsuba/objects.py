@@ -138,8 +138,10 @@ def build(node: Node, resolver, report, ids: dict, find_in) -> Obj:
     return obj
 
 
-def resolve_refs(obj: Obj, ids: dict, aliases: dict) -> None:
-    """Replace every reference placeholder by the object it names (ids may come later in the file)."""
+def resolve_refs(obj: Obj, ids: dict, aliases: dict, skip_report=None) -> None:
+    """Replace every reference placeholder by the object it names (ids may come later in the file).
+    An unknown id is a located error; given ``skip_report`` (option ``skip_missing``) it is
+    dropped from its parent with a warning there (a shape then has no BSDF, as in Mitsuba)."""
     refs = iter(obj.refs)
     out = []
     for n, o in obj.nested:
@@ -147,11 +149,16 @@ def resolve_refs(obj: Obj, ids: dict, aliases: dict) -> None:
             name, rid, loc = next(refs)
             target = ids.get(rid) or ids.get(aliases.get(rid, ""))
             if target is None:
-                raise ConversionError(f"reference to unknown id {rid!r}", loc)
+                if skip_report is None:
+                    raise ConversionError(f"reference to unknown id {rid!r}", loc)
+                skip_report.warn("missing-definition", f"reference to unknown id {rid!r} dropped from <{obj.tag} "
+                                 f"type={obj.type!r}> (skip_missing; the file looks like a fragment meant to be "
+                                 "included by a scene that defines it)", loc)
+                continue
             target._shared = True
             out.append((name, target))
         else:
-            resolve_refs(o, ids, aliases)
+            resolve_refs(o, ids, aliases, skip_report)
             out.append((n, o))
     obj.nested = out
     obj.refs = []

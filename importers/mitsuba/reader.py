@@ -3,7 +3,11 @@
 ``read(path, report, options) -> Scene``.  Options: ``search_paths`` (extra
 folders for files), ``defaults`` (``$name`` overrides, as ``mitsuba -D``),
 ``skip_missing_meshes`` (a missing mesh file is a warning and its shape is
-skipped, instead of an error).
+skipped, instead of an error), ``skip_missing`` (for a fragment meant to be
+included: a missing mesh file skips its shape, a ``<ref>`` to an unknown id
+is dropped from its parent, an undefined ``$name`` leaves its property unset;
+each a located ``missing-definition`` / ``missing-file`` warning; without it
+each is a located error, as Mitsuba gives).
 
 Flow: :mod:`.xmltree` parses the XML with locations and resolves includes,
 defaults, substitutions and camelCase names; :mod:`.objects` turns nodes
@@ -12,6 +16,7 @@ the canonical scene; every object keeps its untouched source record.
 """
 from __future__ import annotations
 
+import gc
 import os
 
 from ...core.report import ConversionError
@@ -38,6 +43,19 @@ class Context:
 
 
 def read(path: str, report, options: dict | None = None) -> Scene:
+    # The read allocates thousands of small objects that all live until it ends and form no
+    # garbage cycles; the cyclic collector, triggered every 700 allocations, would traverse
+    # them again and again (12-15 % of a small scene's import, measured): paused meanwhile.
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return _read(path, report, options)
+    finally:
+        if paused:
+            gc.enable()
+
+
+def _read(path: str, report, options: dict | None) -> Scene:
     options = dict(options or {})
     resolver = Resolver(report, options)
     with report.phase("parse"):
@@ -49,7 +67,7 @@ def read(path: str, report, options: dict | None = None) -> Scene:
                 raise ConversionError(f"unexpected element <{node.tag}> at scene level", node.loc)
             top.append(objects.build(node, resolver, report, ids, None))
         for o in top:
-            objects.resolve_refs(o, ids, resolver.aliases)
+            objects.resolve_refs(o, ids, resolver.aliases, report if resolver.skip_missing else None)
         fmt = format_name(root.version)
         scene = Scene(source_path=os.path.abspath(path), source_format=fmt)
         report.source_format = fmt

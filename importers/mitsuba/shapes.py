@@ -141,9 +141,16 @@ def convert(obj, ctx, group: list | None = None) -> None:
         try:
             mesh = _mesh(obj, ctx, t)
         except ConversionError as e:
-            if not (ctx.options.get("skip_missing_meshes") and "not found" in e.message):
+            if "not found" not in e.message or not (ctx.options.get("skip_missing")
+                                                    or ctx.options.get("skip_missing_meshes")):
                 raise
-            ctx.warn("missing-file", f"{e.message}; the shape was skipped (skip_missing_meshes)", obj.loc)
+            if ctx.options.get("skip_missing"):
+                which = f"the shape {obj.id!r}" if obj.id else f"the {t} shape"
+                ctx.warn("missing-file", f"{e.message}: {which} was skipped (skip_missing; the file looks like a "
+                         "fragment meant to be included from another folder, or the mesh is missing from this "
+                         "copy of the scene)", obj.loc)
+            else:
+                ctx.warn("missing-file", f"{e.message}; the shape was skipped (skip_missing_meshes)", obj.loc)
             return
     elif t == "sphere":
         kind = "sphere"

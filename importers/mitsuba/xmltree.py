@@ -73,37 +73,17 @@ class Node:
         return f"<{self.tag} {self.attrs} @{self.loc}>"
 
 
-def _parse_file(path: str) -> Node:
+def _read(path: str) -> bytes:
     try:
         with open(path, "rb") as f:
-            data = f.read()
+            return f.read()
     except OSError as e:
         raise ConversionError(f"cannot read Mitsuba scene: {e.strerror}", Location(path))
-    parser = xml.parsers.expat.ParserCreate()
-    stack: list = []
-    root: list = []
 
-    def start(tag, attrs):      # expat hands a fresh attribute dict per element: kept, not copied
-        node = Node(tag, attrs, Location(path, parser.CurrentLineNumber, parser.CurrentColumnNumber + 1))
-        if stack:
-            stack[-1].children.append(node)
-        else:
-            root.append(node)
-        stack.append(node)
 
-    def end(tag):
-        stack.pop()
-
-    parser.StartElementHandler = start
-    parser.EndElementHandler = end
-    try:
-        parser.Parse(data, True)
-    except xml.parsers.expat.ExpatError as e:
-        raise ConversionError(f"XML syntax error: {xml.parsers.expat.ErrorString(e.code)}",
-                              Location(path, e.lineno, e.offset + 1))
-    if not root:
-        raise ConversionError("empty XML document", Location(path, 1, 1))
-    return root[0]
+def _syntax_error(e, path: str) -> ConversionError:
+    return ConversionError(f"XML syntax error: {xml.parsers.expat.ErrorString(e.code)}",
+                           Location(path, e.lineno, e.offset + 1))
 
 
 class Resolver:
@@ -118,6 +98,7 @@ class Resolver:
         self.files: list = []
         self._found: dict = {}       # (filename, base_dir, len(search_paths)) -> path found
         self._real: dict = {}        # path -> realpath
+        self.skip_missing = bool(options.get("skip_missing"))
 
     def find(self, filename: str, base_dir: str) -> str:
         """A file name resolved as Mitsuba does: absolute, the scene's folder, then search paths.
@@ -149,85 +130,152 @@ class Resolver:
         return os.path.normpath(os.path.join(base_dir, f))
 
     def load(self, path: str) -> Node:
+        """The scene file as one tree, resolved while expat reads it (one pass, no second walk
+        over a raw tree): defaults, ``$name``, ``<path>``, ``<alias>`` and includes are applied
+        in document order, as the resolution of a whole raw tree did."""
         path = os.path.abspath(path)
-        root = _parse_file(path)
-        if root.tag != "scene":
-            raise ConversionError(f"the root element is <{root.tag}>, expected <scene>", root.loc)
-        version = parse_version(root.get("version", ""))
-        if not version:
-            raise ConversionError("the <scene> has no valid version attribute", root.loc)
-        self.search_paths.append(os.path.dirname(path))
-        out = Node("scene", dict(root.attrs), root.loc, [], version)
         self.stack.append(os.path.realpath(path))
         self.files.append(path)
-        out.children = self._children(root, os.path.dirname(path), version)
+        root = self._stream(path, None)
         self.stack.pop()
-        return out
+        return root
 
-    def _subst(self, node: Node) -> dict:
-        """``$name`` substituted in the attributes, in place: a parsed tree is private to one
-        resolution (each include is parsed afresh), so no copy is needed."""
-        attrs = node.attrs
-        for k, v in attrs.items():
-            if "$" in v:
-                def rep(m):
-                    if m.group(1) not in self.params:
-                        raise ConversionError(f"undefined parameter ${m.group(1)} (no <default> and not given)",
-                                              node.loc)
-                    return self.params[m.group(1)]
-                attrs[k] = _SUBST.sub(rep, v)
-        return attrs
+    def _stream(self, path: str, into: Node | None) -> Node | None:
+        """Parse ``path``; the main file (``into`` None) gives its resolved ``<scene>`` node, an
+        included one puts its elements into ``into`` (the including element's parent)."""
+        data = _read(path)
+        parser = xml.parsers.expat.ParserCreate()
+        base_dir = os.path.dirname(path)
+        stack: list = []           # open elements: a kept Node, or None for a dropped subtree
+        push, pop = stack.append, stack.pop
+        out: list = []
+        version = (3, 0, 0)
+        params, subst, aliases = self.params, self._subst, self.aliases
 
-    def _children(self, parent: Node, base_dir: str, version: tuple) -> list:
-        out = []
-        for raw in parent.children:
-            attrs = self._subst(raw)
-            tag = raw.tag
+        def start(tag, attrs):     # expat hands a fresh attribute dict per element: kept, not copied
+            nonlocal version
+            loc = Location(path, parser.CurrentLineNumber, parser.CurrentColumnNumber + 1)
+            if not stack:
+                version = parse_version(attrs.get("version", ""))
+                if into is None:
+                    if tag != "scene":
+                        raise ConversionError(f"the root element is <{tag}>, expected <scene>", loc)
+                    if not version:
+                        raise ConversionError("the <scene> has no valid version attribute", loc)
+                    self.search_paths.append(base_dir)
+                    node = Node("scene", dict(attrs), loc, [], version)
+                    out.append(node)
+                    push(node)
+                    return
+                version = version or (3, 0, 0)
+                if tag == "scene":
+                    push(into)      # its children go where the <include> stood
+                    return
+                parent = into       # any other root element stands itself for the include
+            else:
+                parent = stack[-1]
+                if parent is None:
+                    push(None)
+                    return
+            for v in attrs.values():
+                if "$" in v:
+                    if not subst(attrs, tag, loc, stack):
+                        push(None)
+                        return
+                    break
             if tag == "default":
                 if "name" not in attrs or "value" not in attrs:
-                    raise ConversionError("<default> needs name and value", raw.loc)
-                self.params.setdefault(attrs["name"], attrs["value"])
-                continue
+                    raise ConversionError("<default> needs name and value", loc)
+                params.setdefault(attrs["name"], attrs["value"])
+                push(None)
+                return
             if tag == "path":
-                d = attrs.get("value", "")
-                self.search_paths.append(os.path.normpath(os.path.join(base_dir, d)))
-                continue
+                self.search_paths.append(os.path.normpath(os.path.join(base_dir, attrs.get("value", ""))))
+                push(None)
+                return
             if tag == "alias":
-                self.aliases[attrs.get("as", "")] = attrs.get("id", "")
-                continue
+                aliases[attrs.get("as", "")] = attrs.get("id", "")
+                push(None)
+                return
             if tag == "include":
-                out.extend(self._include(raw, attrs, base_dir))
-                continue
+                self._include(attrs, loc, base_dir, parent)
+                push(None)
+                return
             if tag == "lookAt":
                 tag = "lookat"
-            if version[0] < 2 and "name" in attrs and tag not in ("ref",):
+            if version[0] < 2 and "name" in attrs:
                 attrs["name"] = snake_case(attrs["name"])
-            elif version[0] < 2 and tag == "ref" and "name" in attrs:
-                attrs["name"] = snake_case(attrs["name"])
-            # most elements are leaves (properties): no recursive call for them
-            children = self._children(raw, base_dir, version) if raw.children else []
-            node = Node(tag, attrs, raw.loc, children, version, base_dir)
-            out.append(node)
-        return out
+            node = Node(tag, attrs, loc, [], version, base_dir)
+            parent.children.append(node)
+            push(node)
 
-    def _include(self, raw: Node, attrs: dict, base_dir: str) -> list:
+        def end(tag):
+            pop()
+
+        parser.StartElementHandler = start
+        parser.EndElementHandler = end
+        try:
+            parser.Parse(data, True)
+        except xml.parsers.expat.ExpatError as e:
+            raise _syntax_error(e, path)
+        if into is None and not out:
+            raise ConversionError("empty XML document", Location(path, 1, 1))
+        return out[0] if out else None
+
+    def _subst(self, attrs: dict, tag: str, loc: Location, stack: list) -> bool:
+        """``$name`` substituted in the attributes, in place (the dict is this element's own).
+        An undefined name is a located error; with ``skip_missing`` the property (or object)
+        holding it is left out with a warning, and False is returned."""
+        params = self.params
+        missing = []
+
+        def rep(m):
+            name = m.group(1)
+            if name not in params:
+                if not self.skip_missing:
+                    raise ConversionError(f"undefined parameter ${name} (no <default> and not given)", loc)
+                missing.append(name)
+                return m.group(0)
+            return params[name]
+
+        for k, v in attrs.items():
+            if "$" in v:
+                attrs[k] = _SUBST.sub(rep, v)
+                if missing:
+                    self._drop_undefined(missing[0], tag, attrs, loc, stack)
+                    return False
+        return True
+
+    def _drop_undefined(self, name: str, tag: str, attrs: dict, loc: Location, stack: list) -> None:
+        """Leave out the element using an undefined ``$name``, or the property it is part of
+        (a ``<rotate>`` of a ``<transform>``, a ``<float>`` of a ``<spectrum>``)."""
+        j = len(stack)
+        while j > 1 and stack[j - 1] is not None and stack[j - 1].tag in PROPERTY_TAGS:
+            j -= 1
+        if j < len(stack):
+            dropped = stack[j]
+            stack[j - 1].children.pop()         # the open property is its parent's last child
+            for i in range(j, len(stack)):
+                stack[i] = None
+            tag, attrs = dropped.tag, dropped.attrs
+        what = f"<{tag} name={attrs['name']!r}>" if "name" in attrs else \
+            f"<{tag} type={attrs.get('type', '')!r}>"
+        verb = "dropped" if tag in OBJECT_TAGS else "left unset"
+        self.report.warn("missing-definition", f"undefined parameter ${name} (no <default> and not given): "
+                         f"{what} {verb} (skip_missing; the file looks like a fragment meant to be "
+                         "included by a scene that defines it)", loc)
+
+    def _include(self, attrs: dict, loc: Location, base_dir: str, parent: Node) -> None:
         fn = attrs.get("filename")
         if not fn:
-            raise ConversionError("<include> without filename", raw.loc)
+            raise ConversionError("<include> without filename", loc)
         path = self.find(fn, base_dir)
         if not os.path.exists(path):
-            raise ConversionError(f"included file {fn!r} not found", raw.loc)
+            raise ConversionError(f"included file {fn!r} not found", loc)
         real = os.path.realpath(path)
         if real in self.stack:
-            raise ConversionError(f"include cycle: {fn!r} includes itself", raw.loc)
-        root = _parse_file(path)
-        version = parse_version(root.get("version", "")) or (3, 0, 0)
+            raise ConversionError(f"include cycle: {fn!r} includes itself", loc)
         self.stack.append(real)
         self.files.append(path)
-        if root.tag == "scene":
-            children = self._children(root, os.path.dirname(path), version)
-        else:
-            wrapper = Node("scene", {}, root.loc, [root], version)
-            children = self._children(wrapper, os.path.dirname(path), version)
+        self._stream(path, parent)
         self.stack.pop()
-        return children
