@@ -103,7 +103,8 @@ def dump_scene(scene) -> str:
     r = scene.render
     out.append(f"render {r.width}x{r.height} integrator={r.integrator!r} max_depth={r.max_depth} "
                f"rr_depth={r.rr_depth} sampler={r.sampler!r} spp={r.spp} filter={r.filter!r} "
-               f"{_params(r.filter_params)} {_params(r.integrator_params)}".rstrip())
+               f"{_params(r.filter_params)} {_params(r.integrator_params)}".rstrip()
+               + (f" up_axis={r.up_axis}" if getattr(r, "up_axis", "") else ""))
     c = scene.camera
     if c is not None:
         out.append(f"camera {c.projection} fov={value_text(c.fov)} axis={c.fov_axis} "

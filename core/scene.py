@@ -321,6 +321,10 @@ class RenderSettings:
     output: str = ""
     integrator_params: dict = field(default_factory=dict)
     sources: list = field(default_factory=list)  # SourceRecords for Camera/Film/Sampler/... statements
+    #: The source's world up axis where it differs from its format family's convention: "y" for
+    #: a Y-up LuxRender/LuxCore scene the reader turned upright (core/up_axis.py); the Lux writers
+    #: turn it back.  "" (the default): the family's convention.
+    up_axis: str = ""
 
 
 @dataclass

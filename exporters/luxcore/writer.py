@@ -13,6 +13,7 @@ import os
 import numpy as np
 
 from ...core.assets import Assets
+from ...core import up_axis
 from ...core.formulas import camera as cam_f
 from ...core.formulas import frames, pathdepth
 from ...core.scene import FILTER_RADIUS, Material, TextureRef
@@ -43,6 +44,8 @@ ENGINE_FOR = {"path": "PATHCPU", "volpath": "PATHCPU", "bdpt": "BIDIRCPU", "vcm"
 
 def write(scene, path: str, report, options: dict) -> list:
     options = options or {}
+    up_marker = up_axis.marker_for(scene, up_axis.for_writing(scene))
+    scene = up_axis.for_writing(scene)                # a Y-up source is written back Y-up
     out_dir = os.path.dirname(os.path.abspath(path))
     stem = os.path.splitext(os.path.basename(path))[0]
     cfg_path = os.path.join(out_dir, stem + ".cfg")
@@ -102,7 +105,7 @@ def write(scene, path: str, report, options: dict) -> list:
             rest.set(rec.directive + ".type", '"' + rec.type + '"')
             for k, prm in rec.params.items():
                 rest.raw(rec.directive + "." + k, prm)
-    scn_text = "# LuxCore scene written by PBR Bridge\n" + "".join(
+    scn_text = "# LuxCore scene written by PBR Bridge\n" + (up_marker + "\n" if up_marker else "") + "".join(
         s.text() for s in (sink, tex_sink, vol_sink, mat_sink, light_sink, obj_lines, rest) if s.lines)
     with open(scn_path, "w", encoding="utf-8") as f:
         f.write(scn_text)

@@ -14,6 +14,7 @@ from dataclasses import replace
 import numpy as np
 
 from ...core.assets import Assets
+from ...core import up_axis
 from ...core.formulas import camera as cam_f
 from ...core.formulas import envmap, frames, pathdepth
 from ...core.scene import Mesh, TextureRef
@@ -38,6 +39,8 @@ def _m16(m) -> str:
 
 def write(scene, path: str, report, options: dict) -> list:
     options = options or {}
+    up_marker = up_axis.marker_for(scene, up_axis.for_writing(scene))
+    scene = up_axis.for_writing(scene)                # a Y-up source is written back Y-up
     out_dir = os.path.dirname(os.path.abspath(path))
     stem = os.path.splitext(os.path.basename(path))[0]
     written: list = []
@@ -49,6 +52,8 @@ def write(scene, path: str, report, options: dict) -> list:
     mats.assets = assets                              # the .nk file a metal names goes through it too
 
     head.add("# LuxRender 1.x scene written by PBR Bridge")
+    if up_marker:
+        head.add(up_marker)
     _camera(head, scene, report)
     _render(head, scene, report)
     head.add("WorldBegin")
@@ -378,7 +383,11 @@ def _object(out, scene, o, meshes, options, report, written):
     if s.kind == "mesh" and s.mesh in scene.meshes:
         mesh = scene.meshes[s.mesh]
         stype = s.source.type if (s.source is not None and s.source.format == FMT) else ""
-        if options.get("mesh_format") == "inline":
+        if s.params.get("subdivision") == "loop":     # LuxRender's loopsubdiv is pbrt's: native
+            src_items = [i for i in src_items if '"integer nlevels"' not in i]
+            out.add(_inline(mesh, "loopsubdiv") + " " + " ".join(
+                [param("integer", "nlevels", str(int(s.params.get("levels", 3))))] + src_items))
+        elif options.get("mesh_format") == "inline":
             out.add(_inline(mesh, "loopsubdiv" if stype == "loopsubdiv" else "trianglemesh") + " " +
                     " ".join(src_items))
         else:

@@ -15,6 +15,7 @@ import numpy as np
 
 from ...core.texture_types import mark_height_textures_float
 from ...core import ply
+from ...core import up_axis
 from ...core.formulas import camera as cam_f
 from ...core.formulas import frames, pathdepth
 from ...core.report import ConversionError
@@ -62,12 +63,14 @@ def read(path: str, report, options: dict) -> Scene:
             raise ConversionError(f"scene file {common.text(sf)!r} not found (searched the .cfg folder, "
                                   "its parents and the search paths)", sf.location)
         scn_props = parse_file(scn_path)
+        main_files = [path, scn_path]
         props = dict(scn_props)
         for k, p in cfg_props.items():          # the .cfg's scene.* keys apply to the scene as well
             if k.startswith("scene.") and k != "scene.file":
                 props[k] = p
     else:
         props = parse_file(path)
+        main_files = [path]
     _render_settings(scene, cfg_props, report)
     _camera(scene, props, report)
     tex_groups = group(props, "scene.textures.")
@@ -87,7 +90,8 @@ def read(path: str, report, options: dict) -> Scene:
             "luxcore", "scene", "", {k[len("scene."):]: Param("bare", list(p.values)) for k, p in rest.items()},
             next(iter(rest.values())).location))
     mark_height_textures_float(scene)    # untyped textures: a bump height is a float
-    return scene
+    # a Y-up scene turned upright (core/up_axis.py)
+    return up_axis.make_upright(scene, up_axis.declared_up_axis(main_files))
 
 
 def _render_settings(scene, cfg, report):

@@ -14,6 +14,7 @@ import os
 import numpy as np
 
 from ...core.texture_types import mark_height_textures_float
+from ...core import up_axis
 from ...core.formulas import camera as cam_f
 from ...core.formulas import frames, pathdepth
 from ...core.report import ConversionError
@@ -209,7 +210,8 @@ def read(path: str, report, options: dict) -> Scene:
                                                                       scene.render.height or 480)):
             c.screen_window = None
     mark_height_textures_float(scene)    # untyped textures: a bump height is a float
-    return scene
+    # a Y-up scene turned upright (core/up_axis.py)
+    return up_axis.make_upright(scene, up_axis.declared_up_axis([os.path.abspath(path)]))
 
 
 def _camera(scene, st, ctype, prm, ctm, report):
