@@ -129,6 +129,8 @@ def build_scene(scene, context, report: Report, options: dict | None = None) -> 
     before, snap = _snapshot_ids(bpy), _snapshot_scene(context.scene)
     try:
         with report.phase("build"):
+            from .shape_modifiers import mark_display_subdivision
+            mark_display_subdivision(scene)      # Blender has no Loop scheme: shown refined
             result = blender_builder.build(scene, context, report, dict(options or {}))
     except BaseException:
         _remove_new_ids(bpy, before)
@@ -179,6 +181,8 @@ def write_scene(scene, out_path: str, target: str, report: Report, options: dict
     stage = tempfile.mkdtemp(prefix=".pbr_bridge-staging-", dir=out_dir)
     try:
         with report.phase("write"):
+            from .shape_modifiers import for_target
+            scene = for_target(scene, target, report)   # subdivision the target lacks, pre-applied
             writer.write(scene, os.path.join(stage, os.path.basename(out_path)), report, opts)
         staged = []
         for root, _, files in os.walk(stage):

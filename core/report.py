@@ -34,6 +34,7 @@ WARNING_CODES = {
     "motion-dropped": "a motion transform was kept but not written",
     "default-target": "the target format was chosen from the output extension",
     "renamed": "a name was changed to be valid or unique in the target",
+    "subdivided-mesh": "a subdivision surface was written refined for a target without the same scheme",
 }
 
 

@@ -123,6 +123,8 @@ def mesh(me, ob, report) -> tuple:
     arrays = st.mesh_arrays(me)
     meta = loads(p.canonical_json) if p.canonical_json else None
     same = bool(p.fingerprint) and p.fingerprint == st.fingerprint(st.mesh_hash(me, arrays), p)
+    if isinstance(meta, dict) and same and isinstance(meta.get("control_mesh"), cs.Mesh):
+        return meta["control_mesh"], p.order        # shown subdivided: the exact control mesh
     if isinstance(meta, dict) and same:
         m = _exact(me, meta, arrays)
         if all(x is not None for x in (m.positions,)) and (meta["normals"] is None or m.normals is not None) \
@@ -131,7 +133,7 @@ def mesh(me, ob, report) -> tuple:
             return m, p.order
     m = derive(me, (meta or {}).get("name", me.name) if isinstance(meta, dict) else me.name, arrays)
     if isinstance(meta, dict):
-        m.source, m.filename = None, ""    # edited: the source file no longer describes it
+        m.source, m.filename = None, ""    # edited (a subdivided display: the refined mesh as drawn): the source file no longer describes it
     return m, (p.order if meta else -1)
 
 

@@ -62,7 +62,32 @@ def mesh_meta(m: cs.Mesh) -> dict:
 
 
 def build_mesh(m: cs.Mesh, report, order=-1):
-    """A Blender mesh from a canonical Mesh (numpy + foreach_set)."""
+    """A Blender mesh from a canonical Mesh (numpy + foreach_set).
+
+    A mesh tagged ``display_subdivision`` (``core.shape_modifiers.mark_display_subdivision``)
+    is shown Loop-subdivided (Blender has no Loop scheme; its Subdivision Surface modifier is
+    Catmull-Clark) and keeps the exact control mesh in its meta for the walker."""
+    sub = getattr(m, "display_subdivision", None)
+    if sub is not None:
+        from ..core.formulas.subdivision import subdivide_mesh
+        levels, scheme = sub
+        shown = subdivide_mesh(m, levels, scheme, m.name)
+        report.warn("subdivided-mesh", f"mesh {m.name!r}: Blender shows its {scheme} Loop subdivision "
+                    f"({levels} level(s), {m.face_count} -> {shown.face_count} faces); the control mesh and "
+                    "levels are kept for export (editing the shown mesh exports it as drawn)")
+        me = _build(shown, order)
+        p = me.pbr_bridge
+        meta = mesh_meta(shown)
+        meta["control_mesh"] = m
+        p.canonical_json = dumps(meta)
+        p.source_record = dumps(m.source) if m.source is not None else ""
+        p.filename = m.filename
+        p.fingerprint = st.fingerprint(st.mesh_hash(me), p)
+        return me
+    return _build(m, order)
+
+
+def _build(m: cs.Mesh, order):
     import bpy
     me = bpy.data.meshes.new(m.name or "mesh")
     pos = np.asarray(m.positions)

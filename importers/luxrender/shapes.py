@@ -2,7 +2,7 @@
 
 Facts (LuxRender wiki "Scene file format", Shapes): ``trianglemesh`` (``indices``,
 ``P``, ``N``, ``uv``), ``mesh`` (``triindices``, ``quadindices``, ``P``, ``N``,
-``uv``), ``plymesh`` (``filename``), ``stlmesh``, ``loopsubdiv`` (``nlevels``,
+``uv``), ``plymesh`` (``filename``), ``stlmesh``, ``loopsubdiv`` (``nlevels`` -> canonical subdivision params,
 ``indices``, ``P``), sphere/disk/cylinder/cone/paraboloid/hyperboloid (pbrt's
 parameters), ``nurbs``.  Volumes (``MakeNamedVolume name type``): clear
 (absorption), homogeneous (sigma_a, sigma_s, g), heterogeneous (kept).
@@ -90,11 +90,13 @@ def make_object(st, stype, prm, state, scene, resolve, report):
     used = set(GEOMETRY_KEYS)
     if stype in ("trianglemesh", "mesh", "loopsubdiv"):
         mesh = _inline_mesh(_unique(scene, oname), prm, loc, report)
-        if stype == "loopsubdiv":
-            report.warn("approximated-shape", f"loopsubdiv {oname!r}: the control mesh is kept, "
-                        "subdivision is only in the source record", loc)
         scene.meshes[mesh.name] = mesh
         shape = Shape("mesh", mesh=mesh.name)
+        if stype == "loopsubdiv":
+            # LuxRender's loopsubdiv is pbrt's (nlevels default 3): the canonical subdivision,
+            # written natively to pbrt/LuxRender, pre-subdivided elsewhere (core.shape_modifiers)
+            shape.params = {"subdivision": "loop", "levels": float(V.number(prm, "nlevels", 3))}
+            used.add("nlevels")
     elif stype == "stlmesh":
         written = V.string(prm, "filename")
         path = resolve(written)
