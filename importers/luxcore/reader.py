@@ -316,7 +316,10 @@ AOV_MODIFIERS = {"pointiness", "harlequin", "islandaovmap", "randomtriangleaov",
 
 
 def _warn_modifier(report, stype, name, loc):
-    if stype in AOV_MODIFIERS:
+    if stype == "subdiv":     # OpenSubdiv Loop, reproduced by core.shape_modifiers for other targets
+        report.warn("unsupported-feature", f"shape modifier {stype!r} ({name!r}) is written natively only for "
+                    "LuxCore: other targets get its mesh pre-subdivided (LuxCore's OpenSubdiv Loop rules)", loc)
+    elif stype in AOV_MODIFIERS:
         report.warn("unsupported-feature", f"shape modifier {stype!r} ({name!r}) is kept only for LuxCore: "
                     "other targets get its source mesh (exact geometry) without the vertex data it adds", loc)
     else:
