@@ -20,45 +20,85 @@ from .report import ConversionError
 from .scene import Location, Mesh
 
 
+_BLANK = np.zeros(256, dtype=bool)
+_BLANK[[9, 10, 13, 32]] = True          # the whitespace that separates OBJ words
+
+
 def _word_counts(text: bytes, nlines: int) -> np.ndarray:
-    """Words on each of the ``nlines`` newline-separated lines of ``text``."""
+    """Words on each of the ``nlines`` newline-terminated lines of ``text`` (which starts with a
+    blank: a line's tag is blanked in it)."""
     a = np.frombuffer(text, dtype=np.uint8)
-    word = ~((a == 32) | (a == 9) | (a == 13) | (a == 10))
-    starts = np.flatnonzero(word[1:] & ~word[:-1]) + 1
-    if len(word) and word[0]:
-        starts = np.concatenate([[0], starts])
-    # the line of each word start = newlines before it (a search in the newline positions,
-    # cheaper than a running sum over every byte)
-    line = np.searchsorted(np.flatnonzero(a == 10), starts)
-    return np.bincount(line, minlength=nlines)[:nlines]
+    if np.count_nonzero(a < 32) == text.count(b"\n") + text.count(b"\t") + text.count(b"\r"):
+        blank = a <= 32          # no other control byte: one compare (a table look-up is 30x slower)
+    else:
+        blank = _BLANK[a]
+    words = np.flatnonzero(blank[:-1] > blank[1:])       # the blank before each word
+    # words before each newline, then per line (a search of the newlines among the words)
+    before = np.searchsorted(words, np.flatnonzero(a == 10)[:nlines])
+    counts = before.copy()
+    counts[1:] -= before[:-1]
+    return counts
+
+
+#: above this many runs of consecutive lines of one kind, lines are gathered with a byte mask
+_MAX_RUNS = 256
+_KINDS = {"v": 1, "vt": 2, "vn": 3, "f": 4}
 
 
 class _Lines:
     """The lines of an OBJ file, classified by their first bytes, all with numpy."""
 
     def __init__(self, data: bytes):
-        self.buf = np.frombuffer(data + b"\n  ", dtype=np.uint8).copy()
+        self.data = data + b"\n  "
+        self.buf = buf = np.frombuffer(self.data, dtype=np.uint8)
         n = len(data)
-        nl = np.flatnonzero(self.buf[:n + 1] == 10)
-        self.starts = np.concatenate([[0], nl[:-1] + 1])
-        self.lengths = nl + 1 - self.starts          # each line with its newline
-        b0, b1, b2 = self.buf[self.starts], self.buf[self.starts + 1], self.buf[self.starts + 2]
-        sp1, sp2 = (b1 == 32) | (b1 == 9), (b2 == 32) | (b2 == 9)
-        self.kinds = {"v": (b0 == 118) & sp1, "vt": (b0 == 118) & (b1 == 116) & sp2,
-                      "vn": (b0 == 118) & (b1 == 110) & sp2, "f": (b0 == 102) & sp1}
+        nl = np.flatnonzero(buf[:n + 1] == 10)
+        starts = np.empty(len(nl), np.int64)
+        starts[0] = 0
+        starts[1:] = nl[:-1] + 1
+        self.starts, self.ends = starts, nl + 1          # each line with its newline
+        b0, b1, b2 = buf[starts], buf[starts + 1], buf[starts + 2]
+        #: a statement indented (the reader strips the indentation and classifies again)
+        self.indented = bool(np.any((b0 == 32) | (b0 == 9)))
+        sp1, sp2 = _BLANK[b1] & (b1 != 10), _BLANK[b2] & (b2 != 10)
+        code = np.zeros(len(starts), np.int8)          # 0 other, then _KINDS
+        v = b0 == 118
+        code[v & sp1] = 1
+        code[v & (b1 == 116) & sp2] = 2
+        code[v & (b1 == 110) & sp2] = 3
+        code[(b0 == 102) & sp1] = 4
+        self.code = code
+        # runs of consecutive lines of one kind (a file lists all v, then all f...)
+        change = np.flatnonzero(code[1:] != code[:-1]) + 1
+        self.runs = None
+        if len(change) < _MAX_RUNS:
+            first = np.concatenate([[0], change])
+            last = np.concatenate([change, [len(code)]]) - 1
+            self.runs = list(zip(code[first].tolist(), starts[first].tolist(), self.ends[last].tolist(),
+                                 (last - first + 1).tolist()))
 
     def text(self, kind: str) -> tuple:
         """(text of every ``kind`` line with its tag blanked, line count)."""
-        sel = self.kinds[kind]
-        count = int(sel.sum())
+        c = _KINDS[kind]
+        if self.runs is not None:
+            # the runs sliced whole, their tags blanked by one replace each
+            tag, blank, pad, skip = b"\n" + kind.encode(), b"\n" + b" " * len(kind), b" " * len(kind), len(kind)
+            data = self.data
+            pieces = [pad + data[a + skip:b].replace(tag, blank) for k, a, b, _ in self.runs if k == c]
+            if not pieces:
+                return b"", 0
+            return (pieces[0] if len(pieces) == 1 else b"".join(pieces)), sum(m for k, _, _, m in self.runs if k == c)
+        sel = self.code == c
+        count = int(np.count_nonzero(sel))
         if not count:
             return b"", 0
-        mask = np.repeat(sel, self.lengths)
+        lengths = self.ends - self.starts
+        mask = np.repeat(sel, lengths)
         out = self.buf[:len(mask)][mask]            # a copy: the tags are blanked in it only
-        lengths = self.lengths[sel]
-        starts = np.cumsum(lengths) - lengths
+        lengths = lengths[sel]
+        at = np.cumsum(lengths) - lengths
         for k in range(len(kind)):
-            out[starts + k] = 32
+            out[at + k] = 32
         return out.tobytes(), count
 
 
@@ -82,6 +122,30 @@ def _floats(text: bytes, count: int, width: int, path: str, what: str) -> np.nda
     return out
 
 
+def _unique_corners(key: np.ndarray) -> tuple:
+    """``np.unique(key, return_index=True, return_inverse=True)`` without its stable sort: the
+    index returned is *an* occurrence of each key (any one names the same corner triple), which
+    lets the plain quicksort be used, several times faster on big meshes."""
+    perm = key.argsort()
+    sk = key[perm]
+    new = np.empty(len(sk), dtype=bool)
+    new[:1] = True
+    np.not_equal(sk[1:], sk[:-1], out=new[1:])
+    inverse = np.empty(len(sk), dtype=np.int64)
+    inverse[perm] = np.cumsum(new) - 1
+    return perm[new], inverse
+
+
+def _face_numbers(text: bytes, slashes: int, ncorner: int):
+    """The face indices as (corners, k) for k numbers per corner, or None when the text does not
+    hold exactly k numbers for each corner."""
+    if slashes % ncorner:
+        return None
+    k = slashes // ncorner + 1
+    idx = np.fromstring(text.replace(b"/", b" ") if slashes else text, dtype=np.int64, sep=" ")
+    return idx.reshape(-1, k) if idx.size == ncorner * k else None
+
+
 def read_obj(path: str, name: str = "") -> Mesh:
     """The whole OBJ file as one :class:`Mesh` (polygons kept, ``face_sizes`` set unless all triangles)."""
     try:
@@ -89,11 +153,11 @@ def read_obj(path: str, name: str = "") -> Mesh:
             data = f.read()
     except OSError as e:
         raise ConversionError(f"cannot read OBJ file: {e.strerror}", Location(path))
-    if b"\\\n" in data or b"\\\r\n" in data:
+    if b"\\" in data and (b"\\\n" in data or b"\\\r\n" in data):     # (one byte searched first: memchr)
         data = data.replace(b"\\\r\n", b" ").replace(b"\\\n", b" ")
-    if b"\n " in data or b"\n\t" in data or data[:1] in (b" ", b"\t"):
-        data = re.sub(rb"^[ \t]+", b"", data, flags=re.M)       # indented statements
     lines = _Lines(data)
+    if lines.indented:
+        lines = _Lines(re.sub(rb"^[ \t]+", b"", data, flags=re.M))       # indented statements
     try:
         v = _floats(*lines.text("v"), 3, path, "vertex")
         vt = _floats(*lines.text("vt"), 2, path, "uv")
@@ -105,41 +169,57 @@ def read_obj(path: str, name: str = "") -> Mesh:
         return Mesh(name=name, positions=v, indices=np.zeros(0, np.int64), filename=path)
     sizes = _word_counts(text, nfaces)
     ncorner = int(sizes.sum())
-    # empty fields ("1//3") -> 0, the "absent" marker (OBJ indices are never 0)
-    text = text.replace(b"//", b"/0/")
     slashes = text.count(b"/")
-    if slashes % ncorner:
-        raise ConversionError("OBJ faces mix v, v/vt and v/vt/vn corners", Location(path))
-    k = slashes // ncorner + 1
-    idx = np.fromstring(text.replace(b"/", b" "), dtype=np.int64, sep=" ")
-    if idx.size != ncorner * k:
-        raise ConversionError("OBJ faces mix v, v/vt and v/vt/vn corners", Location(path))
-    idx = idx.reshape(-1, k)
-    if k < 3:
-        idx = np.concatenate([idx, np.zeros((ncorner, 3 - k), np.int64)], axis=1)
-    counts = np.array([len(v), len(vt), len(vn)])
-    idx = np.where(idx < 0, idx + counts + 1, idx)     # -1 is the last element
+    idx = None
+    if b"//" not in text[:200] or slashes == 0:
+        # read as is; an empty field anywhere ("1//3") leaves a number short: then read again below
+        idx = _face_numbers(text, slashes, ncorner)
+    if idx is None:
+        # empty fields -> 0, the "absent" marker (OBJ indices are never 0)
+        text = text.replace(b"//", b"/0/")
+        slashes = text.count(b"/")
+        idx = _face_numbers(text, slashes, ncorner)
+        if idx is None:
+            raise ConversionError("OBJ faces mix v, v/vt and v/vt/vn corners", Location(path))
+    k = idx.shape[1]
+    nv, nt, nn = len(v), len(vt), len(vn)
+    counts = np.array([nv, nt, nn][:k])
+    if idx.min() < 0:
+        idx = np.where(idx < 0, idx + counts + 1, idx)     # -1 is the last element
     idx -= 1                                           # 0-based; -1 = absent
-    if np.any(idx >= counts) or np.any(idx[:, 0] < 0):
+    if np.any(idx.max(axis=0) >= counts) or idx[:, 0].min() < 0:
         raise ConversionError("OBJ face index out of range", Location(path))
-    has_uv = bool(len(vt)) and bool(np.all(idx[:, 1] >= 0))
-    has_n = bool(len(vn)) and bool(np.all(idx[:, 2] >= 0))
+    has_uv = k > 1 and nt > 0 and idx[:, 1].min() >= 0
+    has_n = k > 2 and nn > 0 and idx[:, 2].min() >= 0
+    vi = idx[:, 0]
     if not has_uv and not has_n:
-        positions, indices = v, idx[:, 0]
+        positions, indices = v, np.ascontiguousarray(vi)
         uvs = normals = None
+    elif (not has_uv or np.array_equal(idx[:, 1], vi)) and (not has_n or np.array_equal(idx[:, 2], vi)):
+        # every corner's vt and vn index is its v index (the common export): the corner key is
+        # increasing in v alone, so the unique corners are the used vertices in order
+        used = np.zeros(nv, dtype=bool)
+        used[vi] = True
+        corner = np.flatnonzero(used)
+        indices = (np.cumsum(used) - 1)[vi]
+        positions = v[corner]
+        uvs = vt[corner] if has_uv else None
+        normals = vn[corner] if has_n else None
     else:
         # one int64 key per (v, vt, vn) corner; equal keys share an output vertex
-        nt, nn = len(vt) + 1, len(vn) + 1
-        key = idx[:, 0] * (nt * nn) + ((idx[:, 1] + 1) * nn if has_uv else 0) + ((idx[:, 2] + 1) if has_n else 0)
-        uniq, first, inverse = np.unique(key, return_index=True, return_inverse=True)
-        corner = idx[first]
-        positions = v[corner[:, 0]]
-        uvs = vt[corner[:, 1]] if has_uv else None
-        normals = vn[corner[:, 2]] if has_n else None
-        indices = inverse.reshape(-1)
-    face_sizes = None if np.all(sizes == 3) else sizes.astype(np.int64)
-    return Mesh(name=name, positions=positions, indices=indices.astype(np.int64), face_sizes=face_sizes,
-                normals=normals, uvs=uvs, filename=path)
+        nt1, nn1 = nt + 1, nn + 1
+        key = vi * (nt1 * nn1)
+        if has_uv:
+            key += (idx[:, 1] + 1) * nn1
+        if has_n:
+            key += idx[:, 2] + 1
+        first, indices = _unique_corners(key)
+        positions = v[vi[first]]
+        uvs = vt[idx[first, 1]] if has_uv else None
+        normals = vn[idx[first, 2]] if has_n else None
+    face_sizes = None if sizes.min() == 3 and sizes.max() == 3 else sizes.astype(np.int64)
+    return Mesh(name=name, positions=positions, indices=indices.astype(np.int64, copy=False),
+                face_sizes=face_sizes, normals=normals, uvs=uvs, filename=path)
 
 
 def write_obj(path: str, mesh: Mesh) -> None:
