@@ -47,6 +47,16 @@ import numpy as np
 SCHEMES = ("pbrt", "luxcore")
 
 
+def _scatter(index, values, n):
+    """Sum rows of ``values`` (m, k) into ``n`` rows by ``index`` (np.bincount per column:
+    several times faster than np.add.at)."""
+    values = np.asarray(values, dtype=np.float64)
+    if values.ndim == 1:
+        return np.bincount(index, weights=values, minlength=n)
+    return np.stack([np.bincount(index, weights=values[:, j], minlength=n) for j in range(values.shape[1])],
+                    axis=1) if values.shape[1] else np.zeros((n, 0))
+
+
 def _beta(n, scheme):
     n = np.maximum(n, 1).astype(np.float64)
     if scheme == "luxcore":
@@ -81,17 +91,11 @@ class _Topology:
 
     def ring_sum(self, p):
         e = self.edges
-        s = np.zeros_like(p)
-        np.add.at(s, e[:, 0], p[e[:, 1]])
-        np.add.at(s, e[:, 1], p[e[:, 0]])
-        return s
+        return _scatter(e.T.ravel(), p[e[:, ::-1].T.ravel()], self.n)
 
     def boundary_sum(self, p):
         e = self.edges[self.crease]
-        s = np.zeros_like(p)
-        np.add.at(s, e[:, 0], p[e[:, 1]])
-        np.add.at(s, e[:, 1], p[e[:, 0]])
-        return s
+        return _scatter(e.T.ravel(), p[e[:, ::-1].T.ravel()], self.n)
 
 
 def _refine(p, topo, scheme, held):
@@ -99,8 +103,7 @@ def _refine(p, topo, scheme, held):
     tris, n = topo.tris, topo.n
     e = topo.edges
     opp = tris[:, [2, 0, 1]].ravel()                             # vertex opposite half-edge k
-    opp_sum = np.zeros((len(e), p.shape[1]))
-    np.add.at(opp_sum, topo.edge_of_he, p[opp])
+    opp_sum = _scatter(topo.edge_of_he, p[opp], len(e))
     mid = p[e[:, 0]] + p[e[:, 1]]
     odd = np.where((topo.counts == 2)[:, None], 0.375 * mid + 0.125 * opp_sum, 0.5 * mid)
     beta = _beta(topo.valence, scheme)[:, None]
@@ -195,22 +198,21 @@ def _pbrt_normals(p, topo):
     S = np.zeros((n, 3))
     T = np.zeros((n, 3))
     ang = 2.0 * np.pi * cj / np.maximum(vv, 1)
-    np.add.at(S, cv[interior], np.cos(ang[interior])[:, None] * pr[interior])
-    np.add.at(T, cv[interior], np.sin(ang[interior])[:, None] * pr[interior])
+    S += _scatter(cv[interior], np.cos(ang[interior])[:, None] * pr[interior], n)
+    T += _scatter(cv[interior], np.sin(ang[interior])[:, None] * pr[interior], n)
     # boundary
     b = ~interior
     bv, bj, bp, bval = cv[b], cj[b], pr[b], vv[b]
     first = bj == 0
     last = bj == bval - 1
-    np.add.at(S, bv[last], bp[last])
-    np.add.at(S, bv[first], -bp[first])
+    S += _scatter(bv[last], bp[last], n) - _scatter(bv[first], bp[first], n)
     theta = np.pi / np.maximum(bval - 1, 1)
     w = np.select([bval == 2, bval == 3, bval == 4],
                   [np.ones_like(bval), (bj == 1).astype(float),
                    np.where((bj == 0) | (bj == 3), -1.0, 2.0)],
                   default=np.where(first | last, -np.sin(theta),
                                    -(2 * np.cos(theta) - 2) * np.sin(bj * theta)))
-    np.add.at(T, bv, w[:, None] * bp)
+    T += _scatter(bv, w[:, None] * bp, n)
     vw = np.select([val == 2, val == 3, val == 4], [-2.0, -1.0, -2.0], default=0.0)
     T += np.where(topo.boundary[:, None], vw[:, None] * p, 0.0)
     N = -np.cross(S, T)
@@ -224,9 +226,7 @@ def _pbrt_normals(p, topo):
 def vertex_normals_area(p, tris):
     """Area-weighted vertex normals (the fallback for irregular rings), unit length."""
     fn = np.cross(p[tris[:, 1]] - p[tris[:, 0]], p[tris[:, 2]] - p[tris[:, 0]])
-    vn = np.zeros((len(p), 3))
-    for k in range(3):
-        np.add.at(vn, tris[:, k], fn)
+    vn = _scatter(tris.T.ravel(), np.tile(fn, (3, 1)), len(p))
     length = np.linalg.norm(vn, axis=1, keepdims=True)
     return np.where(length > 0, vn / np.where(length > 0, length, 1.0), 0.0)
 
