@@ -33,6 +33,7 @@ class Graph(TextureNodes):
         self.nt, self.scene, self.report, self.images = nt, scene, report, images
         self.mat_name = mat_name
         self.tex_cache: dict = {}
+        self.point = None       # a world-position socket replacing the surface point (bump differences)
         self.col = 0
 
     def node(self, bl_idname, x=0, y=0, **props):
@@ -146,6 +147,14 @@ class Graph(TextureNodes):
             b = self.node("ShaderNodeBump", x - 2 * X0, y - 300)
             self.set_input(b.inputs["Height"], p.get("height"), x - 2 * X0, y - 300)
             b.inputs["Distance"].default_value = value_float(p.get("scale", 1.0), self.report)
+            step = self.object_space_bump_step(mat, p.get("height"))
+            if step is not None:
+                # LuxCore's own bump: finite differences of the height at a fixed world distance.
+                # The Bump node stays (muted: Cycles passes its Normal input through) so the
+                # walker reads the canonical height and distance from it.
+                normal = self.object_space_bump(p.get("height"), b.inputs["Distance"].default_value, step,
+                                                normal, x - 4 * X0, y - 900)
+                b.mute = True
             if normal is not None:
                 self.link(normal, b.inputs["Normal"])
             return self.bsdf(ch[0], x, y, b.outputs[0], depth + 1)
@@ -189,6 +198,92 @@ class Graph(TextureNodes):
             n = self.node("ShaderNodeBsdfDiffuse", x, y)
         self._normal(n, normal)
         return n.outputs[0]
+
+    # --- bump mapping at a fixed world distance (LuxCore) ------------------------------
+    def object_space_bump_step(self, mat, height):
+        """LuxCore's bump sampling distance (``bumpsamplingdistance``, default 0.001, slg
+        ``SceneParser`` materials) for a LuxCore bump whose height reads the surface point
+        (a 3D procedural in world or object space), else None: Cycles' own Bump node then
+        differentiates over the pixel footprint (as pbrt does, with ray differentials)."""
+        if self.scene.source_format != "luxcore" or not isinstance(height, cs.TextureRef):
+            return None
+        if not self._height_reads_point(height.name, ()):
+            return None
+        for m in [mat] + [self.scene.materials.get(c) for c in mat.children]:
+            rec = getattr(m, "source", None)
+            v = rec.params.get("bumpsamplingdistance") if rec is not None else None
+            if v is not None:
+                try:
+                    return float(v.value[0])
+                except (AttributeError, IndexError, TypeError, ValueError):
+                    pass
+        return 0.001
+
+    def _height_reads_point(self, name, seen):
+        from ..exporters import bake
+        t = self.scene.textures.get(name)
+        if t is None or name in seen:
+            return False
+        if t.kind in ("fbm", "wrinkled", "windy"):
+            try:
+                return bake._Baker.mapping3d(None, t)[0] in ("global", "local")
+            except Exception:
+                return False
+        if t.kind not in ("scale", "mix", "constant"):
+            return False    # an image or another kind: Cycles' Bump node
+        refs = [v for v in t.params.values() if isinstance(v, cs.TextureRef)]
+        return bool(refs) and all(self._height_reads_point(v.name, seen + (name,)) or
+                                  self.scene.textures.get(v.name) is not None and
+                                  self.scene.textures[v.name].kind == "constant" for v in refs)
+
+    def height_at(self, height, point, x, y):
+        """The height texture's float socket evaluated at ``point`` (a world-position socket)."""
+        cache, self.tex_cache, self.point = self.tex_cache, {}, point
+        try:
+            sock = self.texture(height.name, x, y, want_color=False)
+        finally:
+            self.tex_cache, self.point = cache, None
+        return sock
+
+    def object_space_bump(self, height, scale, step, normal, x, y):
+        """The bumped shading normal as LuxCore computes it (slg ``GenericTexture_Bump``): the
+        height ``h`` differenced at ``step`` (world units) along the surface, ``n' =
+        normalize(n - grad_s h)`` with ``grad_s`` the tangential part of the gradient.  Here the
+        gradient is differenced along the three world axes and projected on the tangent plane
+        (the same for a smooth height; for octaves finer than the step, the same statistics)."""
+        geo = self.node("ShaderNodeNewGeometry", x - 3 * X0, y)
+        pos = geo.outputs["Position"]
+        n = normal if normal is not None else geo.outputs["Normal"]
+        h0 = self.height_at(height, pos, x, y)
+        xyz = self.node("ShaderNodeCombineXYZ", x + 2 * X0, y)
+        for i, axis in enumerate("XYZ"):
+            off = self.node("ShaderNodeVectorMath", x - 2 * X0, y - 400 * (i + 1), operation="ADD")
+            off.inputs[1].default_value = tuple(step if j == i else 0.0 for j in range(3))
+            self.link(pos, off.inputs[0])
+            hi = self.height_at(height, off.outputs[0], x, y - 400 * (i + 1))
+            sub = self.node("ShaderNodeMath", x + X0, y - 400 * (i + 1), operation="SUBTRACT")
+            self.link(hi, sub.inputs[0])
+            self.link(h0, sub.inputs[1])
+            grad = self.node("ShaderNodeMath", x + 1.5 * X0, y - 400 * (i + 1), operation="MULTIPLY")
+            grad.inputs[1].default_value = float(scale) / step
+            self.link(sub.outputs[0], grad.inputs[0])
+            self.link(grad.outputs[0], xyz.inputs[axis])
+        g = xyz.outputs[0]
+        dot = self.node("ShaderNodeVectorMath", x + 3 * X0, y, operation="DOT_PRODUCT")
+        self.link(g, dot.inputs[0])
+        self.link(n, dot.inputs[1])
+        normal_part = self.node("ShaderNodeVectorMath", x + 3.5 * X0, y, operation="SCALE")
+        self.link(n, normal_part.inputs[0])
+        self.link(dot.outputs["Value"], normal_part.inputs["Scale"])
+        tangential = self.node("ShaderNodeVectorMath", x + 4 * X0, y, operation="SUBTRACT")
+        self.link(g, tangential.inputs[0])
+        self.link(normal_part.outputs[0], tangential.inputs[1])
+        bumped = self.node("ShaderNodeVectorMath", x + 4.5 * X0, y, operation="SUBTRACT")
+        self.link(n, bumped.inputs[0])
+        self.link(tangential.outputs[0], bumped.inputs[1])
+        unit = self.node("ShaderNodeVectorMath", x + 5 * X0, y, operation="NORMALIZE")
+        self.link(bumped.outputs[0], unit.inputs[0])
+        return unit.outputs[0]
 
     def metal_eta_k(self, p):
         """(eta, k) RGB of a conductor (formulas.spectra for spectra), or None when unknown."""

@@ -10,10 +10,13 @@ from __future__ import annotations
 
 import os
 
+import numpy as np
 
 from ..core import scene as cs
 
 X0 = 300  # node spacing, for a readable tree
+#: Cycles' signed Perlin noise is 0.982 times the plain gradient noise (kernel/svm/noise.h)
+CYCLES_SNOISE_SCALE = 0.9820
 
 
 def _rgb(v):
@@ -159,7 +162,9 @@ class TextureNodes:
             n.label = tex.name
             n.layer_name = COLOR_ATTRIBUTE
             return n.outputs["Color"]
-        if tex.kind in ("fbm", "wrinkled", "windy", "marble"):
+        if tex.kind in ("fbm", "wrinkled", "windy"):
+            return self._perlin_sum(tex, x, y)
+        if tex.kind == "marble":
             n = self.node("ShaderNodeTexNoise", x, y)
             self.report.warn("approximated-texture", f"{tex.kind} texture {tex.name!r} shown as Blender noise")
             return n.outputs["Color" if want_color else "Fac"]
@@ -167,6 +172,131 @@ class TextureNodes:
         n = self.node("ShaderNodeRGB", x, y)
         n.outputs[0].default_value = (0.5, 0.5, 0.5, 1.0)
         return n.outputs[0]
+
+    # --- procedural noise (pbrt / LuxCore fbm, wrinkled, windy) -------------------------
+    def texture_point(self, tex, x, y):
+        """The texture-space point of a 3D procedural: the source's world point (``Position``
+        in the source's world frame), the object's local point or (u, v, 0), through the
+        texture's 4x4 mapping (exporters.bake reads it from the canonical texture or its
+        source record), as one affine map ``A p + t`` of three dot products.  ``self.point``
+        (when set) replaces the surface point: a bump evaluates the height at offset points."""
+        from ..core.formulas import frames
+        from ..exporters import bake
+        try:
+            space, m = bake._Baker.mapping3d(None, tex)
+        except Exception:       # a mapping the bake does not read: the world point, unmapped
+            space, m = "global", np.eye(4)
+        if space == "uv":
+            coord = self.node("ShaderNodeTexCoord", x - 3 * X0, y)
+            base = coord.outputs["UV"]
+        elif space == "local":
+            point = getattr(self, "point", None)
+            if point is None:
+                coord = self.node("ShaderNodeTexCoord", x - 3 * X0, y)
+                base = coord.outputs["Object"]
+            else:       # an offset world point, into the object's frame
+                vt = self.node("ShaderNodeVectorTransform", x - 3 * X0, y, vector_type="POINT",
+                               convert_from="WORLD", convert_to="OBJECT")
+                self.link(point, vt.inputs[0])
+                base = vt.outputs[0]
+        else:
+            base = getattr(self, "point", None)
+            if base is None:
+                geo = self.node("ShaderNodeNewGeometry", x - 3 * X0, y)
+                base = geo.outputs["Position"]
+            m = np.asarray(m, float) @ frames.world_from_blender(self.scene.source_format or None)
+        m = np.asarray(m, float)
+        if np.allclose(m, np.eye(4)):
+            return base
+        xyz = self.node("ShaderNodeCombineXYZ", x - X0, y)
+        for i, axis in enumerate("XYZ"):
+            dot = self.node("ShaderNodeVectorMath", x - 2 * X0, y - 150 * i, operation="DOT_PRODUCT")
+            dot.inputs[1].default_value = tuple(float(c) for c in m[i, :3])
+            self.link(base, dot.inputs[0])
+            add = self.node("ShaderNodeMath", x - 1.5 * X0, y - 150 * i, operation="ADD")
+            add.inputs[1].default_value = float(m[i, 3])
+            self.link(dot.outputs["Value"], add.inputs[0])
+            self.link(add.outputs[0], xyz.inputs[axis])
+        return xyz.outputs[0]
+
+    def _octave_sum(self, point, omega, octaves, absolute, x, y):
+        """``sum_i omega^i N(1.99^i p)`` (``|N|`` when ``absolute``) of Cycles' Perlin noise.
+
+        Cycles' Noise Texture (FBM, not normalised) of Detail D, Roughness r, Lacunarity l sums
+        ``r^i snoise(l^i p)`` for i = 0..D with ``snoise = 0.982 perlin`` (Cycles
+        ``kernel/svm/noise.h`` ``noise_scale3``, ``fractal_noise.h``): one node gives the fbm
+        (divided by 0.982); wrinkled's ``|N|`` needs one node per octave.  The lattice hash is
+        Cycles', not pbrt's permutation table: the same frequencies, weights and gradient
+        statistics, another pattern."""
+        from ..core.formulas import procedural as proc
+        lac = 1.99      # the renderers' float 1.99f (formulas.procedural)
+        if not absolute:
+            n = self.node("ShaderNodeTexNoise", x - X0, y, noise_dimensions="3D", noise_type="FBM", normalize=False)
+            n.inputs["Scale"].default_value = 1.0
+            n.inputs["Detail"].default_value = float(max(octaves - 1, 0))
+            n.inputs["Roughness"].default_value = float(omega)
+            n.inputs["Lacunarity"].default_value = lac
+            n.inputs["Distortion"].default_value = 0.0
+            self.link(point, n.inputs["Vector"])
+            out = self.node("ShaderNodeMath", x, y, operation="MULTIPLY")
+            out.inputs[1].default_value = 1.0 / CYCLES_SNOISE_SCALE
+            self.link(n.outputs["Fac"], out.inputs[0])
+            return out.outputs[0]
+        total = None
+        for i, (f, w) in enumerate(proc._octaves(omega, octaves)[0]):
+            n = self.node("ShaderNodeTexNoise", x - X0, y - 200 * i, noise_dimensions="3D", noise_type="FBM",
+                          normalize=False)
+            n.inputs["Scale"].default_value = float(f)
+            n.inputs["Detail"].default_value = 0.0
+            n.inputs["Distortion"].default_value = 0.0
+            self.link(point, n.inputs["Vector"])
+            a = self.node("ShaderNodeMath", x - X0 // 2, y - 200 * i, operation="ABSOLUTE")
+            self.link(n.outputs["Fac"], a.inputs[0])
+            term = self.node("ShaderNodeMath", x, y - 200 * i, operation="MULTIPLY")
+            term.inputs[1].default_value = float(w) / CYCLES_SNOISE_SCALE
+            self.link(a.outputs[0], term.inputs[0])
+            if total is None:
+                total = term.outputs[0]
+            else:
+                add = self.node("ShaderNodeMath", x + X0 // 2, y - 200 * i, operation="ADD")
+                self.link(total, add.inputs[0])
+                self.link(term.outputs[0], add.inputs[1])
+                total = add.outputs[0]
+        return total
+
+    def _perlin_sum(self, tex, x, y):
+        """fbm, wrinkled (turbulence) and windy of pbrt / LuxCore (formulas.procedural) as
+        Cycles noise at the same texture-space point, octaves, omega and frequencies."""
+        from ..core.formulas import procedural as proc
+        p = tex.params
+        omega = p.get("roughness")
+        if omega is None and tex.source is not None and tex.source.format == "luxcore" \
+                and "omega" in tex.source.params:       # LuxCore's name, left in the source record
+            try:
+                omega = float(tex.source.params["omega"].value[0])
+            except (AttributeError, IndexError, TypeError, ValueError):
+                omega = None
+        omega = value_float(proc.DEFAULTS["roughness"] if omega is None else omega, self.report)
+        octaves = int(value_float(p.get("octaves", proc.DEFAULTS["octaves"]), self.report))
+        point = self.texture_point(tex, x - X0, y)
+        self.report.warn("approximated-texture", f"{tex.kind} texture {tex.name!r} shown as Cycles' Perlin noise "
+                         "(same octaves, weights and frequencies; another lattice hash, so another pattern)")
+        if tex.kind == "fbm":
+            return self._octave_sum(point, omega, octaves, False, x, y)
+        if tex.kind == "wrinkled":
+            return self._octave_sum(point, omega, octaves, True, x, y)
+        # windy: |FBm(0.1 p, .5, 3)| FBm(p, .5, 6)
+        tenth = self.node("ShaderNodeVectorMath", x - X0, y + 300, operation="SCALE")
+        tenth.inputs["Scale"].default_value = 0.1
+        self.link(point, tenth.inputs[0])
+        wind = self._octave_sum(tenth.outputs[0], 0.5, 3, False, x, y + 300)
+        a = self.node("ShaderNodeMath", x + X0 // 2, y + 300, operation="ABSOLUTE")
+        self.link(wind, a.inputs[0])
+        wave = self._octave_sum(point, 0.5, 6, False, x, y)
+        out = self.node("ShaderNodeMath", x + X0, y, operation="MULTIPLY")
+        self.link(a.outputs[0], out.inputs[0])
+        self.link(wave, out.inputs[1])
+        return out.outputs[0]
 
     def image(self, filename, non_color):
         import bpy
