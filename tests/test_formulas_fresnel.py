@@ -118,42 +118,44 @@ _X, _W = np.polynomial.legendre.leggauss(64)
 _MU, _WMU = 0.5 * (_X + 1), 0.5 * (_X + 1) * _W
 
 
-def _weighted_rms(n, k, target):
-    return np.sqrt(np.sum(_WMU * (F.conductor_reflectance(_MU, n, k) - target) ** 2))
+def _albedo(n, k):
+    return float(np.sum(_WMU * F.conductor_reflectance(_MU, n, k)))
 
 
-@pytest.mark.parametrize("scale", [0.05, 0.3, 0.7, 0.95])
-def test_scaled_conductor_keeps_r0_and_is_the_best_of_its_family(scale):
-    n2, k2, rms, alb = (np.asarray(v) for v in F.scaled_conductor_eta_k(VEACH_ETA, VEACH_K, scale))
-    assert np.allclose(F.conductor_r0(n2, k2), scale * np.asarray(F.conductor_r0(VEACH_ETA, VEACH_K)),
-                       rtol=1e-9)
+@pytest.mark.parametrize("scale", [0.05, 0.3, 0.7, 0.9, 0.98])
+def test_scaled_conductor_keeps_the_albedo(scale):
+    n2, k2, rms, r0e = (np.asarray(v) for v in F.scaled_conductor_eta_k(VEACH_ETA, VEACH_K, scale))
+    r0 = scale * np.asarray(F.conductor_r0(VEACH_ETA, VEACH_K))
     for c in range(3):
+        assert _albedo(n2[c], k2[c]) == pytest.approx(scale * _albedo(VEACH_ETA[c], VEACH_K[c]), rel=1e-9)
         target = scale * F.conductor_reflectance(_MU, VEACH_ETA[c], VEACH_K[c])
-        assert rms[c] == pytest.approx(_weighted_rms(n2[c], k2[c], target), rel=1e-9, abs=1e-12)
-        # no member of the same-R0 family on a fine independent grid is better (beyond 1e-4)
-        r = scale * F.conductor_r0(VEACH_ETA[c], VEACH_K[c])
-        sr = math.sqrt(r)
-        for n in np.geomspace((1 - sr) / (1 + sr), (1 + sr) / (1 - sr), 400):
-            k = math.sqrt(max(r * (n + 1) ** 2 - (n - 1) ** 2, 0) / (1 - r))
-            assert _weighted_rms(n, k, target) >= rms[c] - 1e-4
-        # and it beats keeping Gulbrandsen's edge tint (the Lux writers' rule)
-        g = F.eta_k_to_gulbrandsen(VEACH_ETA[c], VEACH_K[c])[1]
-        gn, gk = F.gulbrandsen_to_eta_k(r, g)
-        assert rms[c] <= _weighted_rms(gn, gk, target) + 1e-12
+        got = F.conductor_reflectance(_MU, n2[c], k2[c])
+        assert rms[c] == pytest.approx(np.sqrt(np.sum(_WMU * (got - target) ** 2)), rel=1e-9, abs=1e-12)
+        assert F.conductor_r0(n2[c], k2[c]) == pytest.approx(r0[c] * (1 + r0e[c]), rel=1e-9)
+    if scale >= 0.7:            # close to 1 both the albedo and R0 can be kept
+        assert np.allclose(r0e, 0.0, atol=1e-9)
+    elif scale <= 0.3:          # far below 1: the dielectric end, R0 a little low
+        assert np.all(k2 == 0.0) and np.all(r0e < 0)
 
 
 def test_scaled_conductor_figures_of_the_docstring():
-    n2, k2, rms, alb = (np.asarray(v) for v in F.scaled_conductor_eta_k(VEACH_ETA, VEACH_K, 0.3))
-    assert np.all(k2 == 0.0)                                   # the dielectric end of the family
-    assert np.allclose(rms, [0.0548, 0.0734, 0.0775], atol=5e-4)
-    assert np.allclose(alb, [0.072, 0.178, 0.224], atol=2e-3)
+    n2, k2, rms, r0e = (np.asarray(v) for v in F.scaled_conductor_eta_k(VEACH_ETA, VEACH_K, 0.3))
+    assert np.allclose(n2, [3.085, 2.232, 2.000], atol=2e-3) and np.all(k2 == 0.0)
+    assert np.allclose(rms, [0.0571, 0.0753, 0.0784], atol=5e-4)
+    assert np.allclose(r0e, [-0.088, -0.218, -0.274], atol=2e-3)
+    # the Lux writers' rule (R0 with Gulbrandsen's edge tint) is further from scale x F
+    for c in range(3):
+        r, g = F.eta_k_to_gulbrandsen(VEACH_ETA[c], VEACH_K[c])
+        gn, gk = F.gulbrandsen_to_eta_k(0.3 * r, g)
+        target = 0.3 * F.conductor_reflectance(_MU, VEACH_ETA[c], VEACH_K[c])
+        assert np.sqrt(np.sum(_WMU * (F.conductor_reflectance(_MU, gn, gk) - target) ** 2)) > 1.5 * rms[c]
 
 
 def test_scaled_conductor_edges():
     assert F.scaled_conductor_eta_k(0.2, 3.9, 1.0) == (0.2, 3.9, 0.0, 0.0)
-    n, k, rms, alb = F.scaled_conductor_eta_k(0.2, 3.9, 0.0)   # no reflection at all
-    assert F.conductor_r0(n, k) == pytest.approx(0.0, abs=1e-12) and math.isfinite(rms)
-    n, k, _, _ = F.scaled_conductor_eta_k(0.2, 3.9, 5.0)       # beyond 1: clamped, finite
-    assert F.conductor_r0(n, k) == pytest.approx(F.R_MAX, abs=1e-6)
+    n, k, rms, _ = F.scaled_conductor_eta_k(0.2, 3.9, 0.0)     # no reflection at all
+    assert F.conductor_r0(n, k) == pytest.approx(0.0, abs=1e-12) and rms == pytest.approx(0.0, abs=1e-9)
+    n, k, rms, _ = F.scaled_conductor_eta_k(0.2, 3.9, 5.0)     # beyond 1: the brightest member, finite
+    assert F.conductor_r0(n, k) > 0.999 and math.isfinite(rms)
     out = F.scaled_conductor_eta_k(VEACH_ETA, VEACH_K, np.array([0.3, 1.0, 0.5]))
     assert out[0][1] == VEACH_ETA[1] and isinstance(out[0], np.ndarray)

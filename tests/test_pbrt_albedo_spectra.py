@@ -5,12 +5,19 @@ so a flat white written as a spectrum renders (1.205, 0.948, 0.909): mitsuba-cbo
 1.2x too red (27.1 dB, floor 35.1). The writer now gives pbrt-v3 a reflectance spectrum as its
 D65 RGB (what Mitsuba's RGB variants and the canonical scene read); emission spectra stay spectra.
 """
+import os
 import re
+import sys
 
 import numpy as np
 
 from pbr_bridge.core import pipeline
 from pbr_bridge.core.report import Report
+
+from conftest import ROOT
+
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+import render  # noqa: E402
 
 XML = """<scene version="3.0.0">
   <integrator type="path"><integer name="max_depth" value="2"/></integrator>
@@ -47,9 +54,8 @@ def test_pbrt_v4_keeps_the_spectrum(tmp_path):
 
 
 def test_rs_pbrt_renders_the_flat_grey_grey(tmp_path):
-    from bench.render import render_file
     out, _, _ = _convert(tmp_path, "pbrt-v3")
-    img = render_file(str(out), "rs_pbrt", 16, 16, 16, 0)
+    img = render.render_file(str(out), "rs_pbrt", 16, 16, 16, 0)
     c = img[4:12, 4:12].reshape(-1, 3).mean(0)
     # the E-balanced constant sky times a grey plate: red/blue ratio as Mitsuba's RGB render
     # (1.205/0.909 = 1.33 from the light alone), not 1.77 (the light's tint twice)

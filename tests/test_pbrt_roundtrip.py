@@ -101,7 +101,8 @@ def _synthetic():
     s.camera.fov, s.camera.fov_axis = 50.0, "x"
     s.render.width, s.render.height = 64, 32
     s.materials["red"] = Material("red", "diffuse", {"reflectance": (0.8, 0.1, 0.1)})
-    s.materials["gold"] = Material("gold", "conductor", {"preset": "Au", "alpha_u": 0.1, "alpha_v": 0.2})
+    s.materials["gold"] = Material("gold", "conductor", {"preset": "Au", "alpha_u": 0.1, "alpha_v": 0.2,
+                                                     "distribution": "ggx"})
     s.materials["mixed"] = Material("mixed", "mix", {"weight": 0.25}, children=["red", "gold"])
     quad = Mesh("quad", positions=np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.0]]),
                 indices=np.array([0, 1, 2, 3]), face_sizes=np.array([4]))

@@ -386,71 +386,117 @@ def coated_diffuse_to_additive(r, eta, alpha=0.0, nonlinear: bool = False):
 
 # --- a conductor times a constant factor, as a plain conductor -----------------------------
 
-def scaled_conductor_eta_k(eta, k, scale, n_mu: int = 64, n_grid: int = 257):
-    """(eta', k') of a plain conductor whose Fresnel reflectance best matches ``scale x F(eta, k)``,
-    for targets whose conductor has no such factor (Mitsuba's ``specular_reflectance`` on
-    ``conductor``/``roughconductor``, Mitsuba 3 docs: "optional factor that can be used to
-    modulate the specular reflection component"; pbrt-v3 ``metal``, pbrt-v4 ``conductor``).
-
-    Rule: per channel, the normal-incidence reflectance is kept exactly,
-    ``R0(eta', k') = scale R0(eta, k)`` (:func:`conductor_r0`), which leaves a one-parameter
-    family ``k'^2 = (R0' (eta'+1)^2 - (eta'-1)^2)/(1 - R0')`` for
-    ``(1 - sqrt R0')/(1 + sqrt R0') <= eta' <= (1 + sqrt R0')/(1 - sqrt R0')`` (k' >= 0); on it
-    eta' minimises the cosine-weighted squared error
-    ``E = int_0^1 (F(mu; eta', k') - scale F(mu; eta, k))^2 2 mu dmu`` (the weight of a
-    direction in the hemispherical albedo), by a geometric grid of ``n_grid`` points over
-    eta' refined three times around the best point (whole arrays; Gauss-Legendre, ``n_mu``
-    nodes).  The factor cannot be matched exactly: ``scale F`` tends to ``scale`` at grazing
-    incidence and every conductor's F to 1.  For scale < 1 the best member is often the
-    dielectric end (k' = 0, the smallest grazing rise for that R0).
-
-    Returns ``(eta', k', rms, albedo_error)`` per channel: ``rms = sqrt(E)`` and the relative
-    error of the hemispherical albedo ``int F 2 mu dmu`` (the warning's figures).
-    E.g. veach-mis's plates (eta 0.2/0.92/1.10, k 3.9/2.5/2.1, scale 0.3): rms 0.055-0.077,
-    albedo +7/+18/+22% (keeping Gulbrandsen's edge tint instead: rms 0.14-0.18, +42-53%).
-    Domain eta, k >= 0, scale >= 0; scale x R0 above ``R_MAX`` is clamped (a factor > 1 cannot
-    be made by a conductor).  Scale 1 returns eta, k unchanged (rms 0)."""
-    n0 = np.asarray(eta, dtype=np.float64)
-    k0 = np.asarray(k, dtype=np.float64)
-    s = np.asarray(scale, dtype=np.float64)
-    n0, k0, s = np.broadcast_arrays(n0, k0, s)
-    shape = n0.shape
-    n0, k0, s = n0.ravel(), k0.ravel(), s.ravel()
+def _albedo_nodes(n_mu):
     x, w = np.polynomial.legendre.leggauss(n_mu)
     mu = 0.5 * (x + 1.0)
-    w = w * mu                                           # 0.5 (dx) * 2 mu
+    return mu, w * mu                                     # weights of int_0^1 f 2 mu dmu
+
+
+def scaled_conductor_eta_k(eta, k, scale, n_mu: int = 64, n_grid: int = 257):
+    """(eta', k') of a plain conductor standing for ``scale x F(eta, k)``, for targets whose
+    conductor has no such factor (Mitsuba's ``specular_reflectance`` on ``conductor`` /
+    ``roughconductor``, Mitsuba 3 docs: "optional factor that can be used to modulate the
+    specular reflection component"; pbrt-v3 ``metal``, pbrt-v4 ``conductor``).
+
+    The factor cannot be matched at every angle: ``scale F`` tends to ``scale`` at grazing
+    incidence, every conductor's F to 1.  Rule, per channel: keep the hemispherical albedo
+    ``A = int_0^1 F(mu) 2 mu dmu`` (the energy the lobe reflects) exactly, and
+    (1) also the normal-incidence reflectance ``R0(eta', k') = scale R0(eta, k)`` when a member
+    of that same-R0 family (``k'^2 = (R0'(eta'+1)^2 - (eta'-1)^2)/(1 - R0')``,
+    ``(1 - sqrt R0')/(1 + sqrt R0') <= eta' <= (1 + sqrt R0')/(1 - sqrt R0')``) has albedo
+    ``scale A`` (the one of least cosine-weighted squared error if several); (2) otherwise
+    (typical for scale < 1, where even the family's smallest grazing rise reflects too much)
+    the dielectric-like ``k' = 0``, ``eta' >= 1`` of albedo ``scale A`` (its albedo rises
+    monotonically from 0 at eta' = 1), whose R0 is then a little low; (3) a target above the
+    family's largest albedo (scale > 1) gets that member.  Quadrature: Gauss-Legendre with
+    ``n_mu`` nodes; search: a geometric grid of ``n_grid`` points over eta', then bisection
+    (albedo to 1e-12).
+
+    Why albedo first (measured): veach-mis (Mitsuba 3 alone, 128x72, 64 spp, floor 33.81 dB, its
+    plates Beckmann 0.3 x F as GGX of the same median cone, :func:`roughness.beckmann_to_ggx_alpha`):
+    the factor kept exactly 27.67 dB, this rule 27.47, the unconstrained cosine-weighted L2 fit
+    26.97, R0 kept with the L2-best member of its family 26.63 (albedo +7/+18/+22%), R0 kept with
+    Gulbrandsen's edge tint (the Lux writers' rule) rms 0.14-0.18 against 0.055-0.077.
+
+    Returns ``(eta', k', rms, r0_error)`` per channel: ``rms`` the cosine-weighted RMS
+    difference of the reflectance curves (``sqrt int (F' - scale F)^2 2 mu dmu``) and the
+    relative error of R0 (0 under (1)) -- the warning's figures.  E.g. veach-mis's plates
+    (eta 0.20/0.92/1.10, k 3.91/2.45/2.14, scale 0.3): eta' 3.09/2.23/2.00, k' 0, rms
+    0.057/0.075/0.078, R0 -9/-22/-27%.  Domain eta, k >= 0, scale >= 0.  Scale 1 returns eta, k
+    unchanged (rms 0)."""
+    n0, k0, s = np.broadcast_arrays(np.asarray(eta, dtype=np.float64), np.asarray(k, dtype=np.float64),
+                                    np.asarray(scale, dtype=np.float64))
+    shape = n0.shape
+    n0, k0, s = n0.ravel(), k0.ravel(), np.maximum(s.ravel(), 0.0)
+    mu, w = _albedo_nodes(n_mu)
     target = s[:, None] * conductor_reflectance(mu[None, :], n0[:, None], k0[:, None])
+    a_t = (target * w).sum(-1)
     r = np.clip(s * np.asarray(conductor_r0(n0, k0)), 0.0, R_MAX)
     sr = np.sqrt(r)
     lo = np.maximum((1.0 - sr) / (1.0 + sr), 1e-9)
-    hi = (1.0 + sr) / (1.0 - sr)
+    ratio = np.log((1.0 + sr) / (1.0 - sr) / lo)
 
-    def k_of(n):                                          # k' on the R0' curve
+    def family(t):                                        # t (channels, m) -> eta', k' on R0' curve
+        n = lo[:, None] * np.exp(ratio[:, None] * t)
         rr = r[:, None]
-        return np.sqrt(np.maximum(rr * (n + 1.0) ** 2 - (n - 1.0) ** 2, 0.0) / (1.0 - rr))
+        return n, np.sqrt(np.maximum(rr * (n + 1.0) ** 2 - (n - 1.0) ** 2, 0.0) / (1.0 - rr))
 
-    def err(n):                                           # n: (channels, grid)
-        f = conductor_reflectance(mu[None, None, :], n[..., None], k_of(n)[..., None])
-        return ((f - target[:, None, :]) ** 2 * w).sum(-1)
+    def curves(n, kk):
+        return conductor_reflectance(mu[None, None, :], n[..., None], kk[..., None])
 
-    a, b = np.zeros_like(r), np.ones_like(r)             # in t: eta' = lo (hi/lo)^t
-    ratio = np.log(hi / lo)
-    for grid in (n_grid, 33, 33, 33):
-        t = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, grid)[None, :]
-        e = err(lo[:, None] * np.exp(ratio[:, None] * t))
-        i = np.argmin(e, axis=1)
-        step = (b - a) / (grid - 1)
-        best_t = t[np.arange(len(r)), i]
-        a, b = np.maximum(best_t - step, 0.0), np.minimum(best_t + step, 1.0)
-    n = lo * np.exp(ratio * best_t)
-    kk = k_of(n[:, None])[:, 0]
+    def bisect(f, a, b, iters=60):                        # f increasing on [a, b] per channel
+        for _ in range(iters):
+            m = 0.5 * (a + b)
+            up = f(m) > 0
+            b, a = np.where(up, m, b), np.where(up, a, m)
+        return 0.5 * (a + b)
+
+    nc = len(r)
+    t = np.broadcast_to(np.linspace(0.0, 1.0, n_grid), (nc, n_grid))
+    fn, fk = family(t)
+    fc = curves(fn, fk)
+    alb = (fc * w).sum(-1) - a_t[:, None]                 # albedo minus target on the family
+    err = ((fc - target[:, None, :]) ** 2 * w).sum(-1)
+    # (1) crossings of the target albedo on the family: refine each by bisection, keep the best
+    cross = np.signbit(alb[:, :-1]) != np.signbit(alb[:, 1:])
+    best_t = np.full(nc, np.nan)
+    best_e = np.full(nc, np.inf)
+    for j in np.unique(np.nonzero(cross)[1]):
+        rows = cross[:, j]
+        sign = np.where(alb[:, j + 1] > alb[:, j], 1.0, -1.0)
+
+        def f(tt):
+            n_, k_ = family(tt[:, None])
+            return sign * ((curves(n_, k_)[:, 0] * w).sum(-1) - a_t)
+
+        tt = bisect(f, t[:, j].copy(), t[:, j + 1].copy())
+        n_, k_ = family(tt[:, None])
+        e = ((curves(n_, k_)[:, 0] - target) ** 2 * w).sum(-1)
+        better = rows & (e < best_e)
+        best_t, best_e = np.where(better, tt, best_t), np.where(better, e, best_e)
+    found = np.isfinite(best_t)
+    fam_n, fam_k = family(np.where(found, best_t, 0.0)[:, None])
+    n, kk = fam_n[:, 0], fam_k[:, 0]
+    # (3) above the family's largest albedo: that member
+    top = ~found & (alb.max(-1) < 0)
+    it = np.argmax(alb, axis=1)
+    n = np.where(top, fn[np.arange(nc), it], n)
+    kk = np.where(top, fk[np.arange(nc), it], kk)
+    # (2) below: k' = 0, eta' >= 1 with the target albedo (bisection on ln eta' in [0, ln 1e4])
+    low = ~found & ~top
+
+    def g(le):
+        return (conductor_reflectance(mu[None, :], np.exp(le)[:, None], 0.0) * w).sum(-1) - a_t
+
+    le = bisect(g, np.zeros(nc), np.full(nc, np.log(1e4)))
+    n, kk = np.where(low, np.exp(le), n), np.where(low, 0.0, kk)
     kk = np.where(kk < 1e-6, 0.0, kk)                    # the dielectric end: sqrt of rounding
     same = np.abs(s - 1.0) < 1e-12                        # no factor: the conductor itself
     n, kk = np.where(same, n0, n), np.where(same, k0, kk)
     f = conductor_reflectance(mu[None, :], n[:, None], kk[:, None])
     rms = np.sqrt(((f - target) ** 2 * w).sum(-1))
-    alb_t = (target * w).sum(-1)
+    r_new = np.asarray(conductor_r0(n, kk))
     with np.errstate(invalid="ignore", divide="ignore"):
-        alb = np.where(alb_t > 0, (f * w).sum(-1) / np.where(alb_t > 0, alb_t, 1.0) - 1.0, 0.0)
-    out = lambda v: _out(v.reshape(shape), eta if np.ndim(eta) else (scale if np.ndim(scale) else eta))  # noqa: E731
-    return out(n), out(kk), out(rms), out(alb)
+        r0_err = np.where(r > 0, r_new / np.where(r > 0, r, 1.0) - 1.0, 0.0)
+    like = eta if np.ndim(eta) else (scale if np.ndim(scale) else eta)
+    return tuple(_out(v.reshape(shape), like) for v in (n, kk, rms, r0_err))

@@ -57,9 +57,20 @@ class MaterialWriter:
         dflt = MATERIAL_PARAMS.get(m.kind, {}).get(ukey) or 0.0     # the canonical default alpha
         au = m.params.get(ukey, dflt)
         av = m.params.get(vkey, m.params.get(ukey, dflt))
-        if m.params.get("distribution", "ggx") == "beckmann" and (au or av):
-            self.warn("approximated-material", f"material {m.name!r}: Beckmann alpha written for pbrt's "
-                                               "Trowbridge-Reitz distribution")
+        # the canonical default distribution is Beckmann (core.scene MATERIAL_PARAMS; a walked
+        # Blender material omits it as a default), so a missing key means Beckmann
+        dist = m.params.get("distribution", MATERIAL_PARAMS.get(m.kind, {}).get("distribution", "ggx"))
+        if dist == "beckmann" and (au or av):
+            # pbrt has Trowbridge-Reitz only: the GGX alpha with the same median cone of normals
+            from ...core.formulas import roughness as rough
+            if not isinstance(au, TextureRef) and not isinstance(av, TextureRef):
+                au, av = float(rough.beckmann_to_ggx_alpha(au)), float(rough.beckmann_to_ggx_alpha(av))
+                self.warn("approximated-material", f"material {m.name!r}: Beckmann alpha written as the "
+                                                   "Trowbridge-Reitz alpha of the same median lobe cone "
+                                                   "(x0.833; the lobe's tail differs)")
+            else:
+                self.warn("approximated-material", f"material {m.name!r}: Beckmann alpha texture written "
+                                                   "for pbrt's Trowbridge-Reitz distribution")
         if zero_default and au == 0.0 and av == 0.0:
             return
         if au == av:
@@ -119,22 +130,48 @@ class MaterialWriter:
                 self.warn("approximated-material", f"material {m.name!r}: pbrt-v3 metal takes no reflectance; "
                                                    "its default (copper) eta/k written")
             return
+        sr = p.get("specular_reflectance", 1.0)
+        tinted = sr not in (1.0, (1.0, 1.0, 1.0))
         if eta is None and k is None:
-            if preset in (None, "Cu"):
+            if preset in (None, "Cu") and not tinted:
                 return                       # both versions default to copper
             try:
                 from ...core.formulas import spectra
-                eta, k = spectra.conductor_preset(preset)
+                eta, k = spectra.conductor_preset(preset or "Cu")
             except Exception:
                 self.warn("approximated-material", f"conductor preset {preset!r} unknown to pbrt; copper used")
                 return
+        if tinted:
+            eta, k = self._scaled_eta_k(m, eta, k, sr)
         if eta is not None:
             spectrum_param(pl, prefix + "eta", eta, self.w.report, "conductor eta")
         if k is not None:
             spectrum_param(pl, prefix + "k", k, self.w.report, "conductor k")
-        sr = p.get("specular_reflectance", 1.0)
-        if sr not in (1.0, (1.0, 1.0, 1.0)):
-            self.warn("approximated-material", f"material {m.name!r}: conductor specular_reflectance dropped")
+
+    def _scaled_eta_k(self, m, eta, k, sr):
+        """Mitsuba's conductor ``specular_reflectance`` (a factor on the Fresnel term, which
+        pbrt's metal/conductor lack) folded into eta/k by fresnel.scaled_conductor_eta_k (the
+        same hemispherical albedo; warned with the residual).  Dropping it made veach-mis's
+        plates (0.3) 3.3x too bright."""
+        from ...core.formulas import fresnel, spectra
+        from ...core.scene import Spectrum
+        if isinstance(sr, TextureRef) or isinstance(eta, TextureRef) or isinstance(k, TextureRef):
+            self.warn("approximated-material", f"material {m.name!r}: conductor specular_reflectance "
+                                               "dropped (a texture cannot be folded into eta/k)")
+            return eta, k
+        if isinstance(eta, Spectrum) or isinstance(k, Spectrum):
+            if not (isinstance(eta, Spectrum) and isinstance(k, Spectrum)):
+                eta = eta if isinstance(eta, Spectrum) else Spectrum([400.0, 700.0], [spectra.to_float(eta)] * 2)
+                k = k if isinstance(k, Spectrum) else Spectrum([400.0, 700.0], [spectra.to_float(k)] * 2)
+            eta, k = spectra.conductor_rgb(eta, k)
+        rgb = lambda v: np.broadcast_to(np.asarray(spectra.to_rgb(v, "unbounded"), dtype=np.float64), (3,))  # noqa: E731
+        scale = np.asarray(spectra.to_rgb(sr, "reflectance"), dtype=np.float64)
+        n2, k2, rms, r0e = fresnel.scaled_conductor_eta_k(rgb(eta), rgb(k), scale)
+        self.warn("approximated-material",
+                  f"material {m.name!r}: conductor specular_reflectance folded into eta/k (same "
+                  f"hemispherical albedo; reflectance curve rms {float(np.max(rms)):.3f}, normal-incidence "
+                  f"reflectance off by {float(np.max(np.abs(r0e))) * 100:.0f}% at most)")
+        return tuple(float(x) for x in n2), tuple(float(x) for x in k2)
 
     def params(self, m, name):
         """(pbrt type, ParamList) for canonical material ``m`` written under ``name``."""

@@ -1,0 +1,95 @@
+"""Mitsuba conductor features pbrt lacks: specular_reflectance and the Beckmann distribution.
+
+pbrt-v3 metal / pbrt-v4 conductor have no factor on the Fresnel term and only Trowbridge-Reitz
+lobes. The writer dropped the factor (veach-mis's plates, 0.3, rendered 3.3x too bright) and
+wrote the Beckmann alpha unchanged; now the factor is folded into eta/k with the same
+hemispherical albedo (fresnel.scaled_conductor_eta_k) and the alpha is mapped to the GGX alpha of
+the same median cone (roughness.beckmann_to_ggx_alpha): veach-mis -> pbrt-v3 18.05 -> 25.48 dB
+at 128x72, 64 spp (floor 33.81).
+"""
+import os
+import re
+import sys
+
+import numpy as np
+import pytest
+
+from pbr_bridge.core import pipeline
+from pbr_bridge.core.formulas import fresnel
+from pbr_bridge.core.report import Report
+
+from conftest import ROOT
+
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+import render  # noqa: E402
+
+ETA, K = (0.200438, 0.924033, 1.10221), (3.91295, 2.45285, 2.14219)
+XML = """<scene version="3.0.0">
+  <integrator type="path"><integer name="max_depth" value="2"/></integrator>
+  <sensor type="perspective"><float name="fov" value="20"/>
+    <transform name="to_world"><lookat origin="0,0,5" target="0,0,0" up="0,1,0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/></film>
+  </sensor>
+  <bsdf type="roughconductor" id="plate">
+    <float name="alpha" value="0.05"/><string name="distribution" value="beckmann"/>
+    {sr}<rgb name="eta" value="{e}"/><rgb name="k" value="{k}"/>
+  </bsdf>
+  <shape type="rectangle"><transform name="to_world"><scale value="4"/></transform><ref id="plate"/></shape>
+  <emitter type="constant"/>
+</scene>"""
+SR = '<rgb name="specular_reflectance" value="0.3, 0.3, 0.3"/>'
+
+
+def _convert(tmp_path, target, sr=SR, name="a"):
+    src = tmp_path / f"{name}.xml"
+    src.write_text(XML.format(sr=sr, e=", ".join(map(str, ETA)), k=", ".join(map(str, K))))
+    rep = Report()
+    out = tmp_path / name / target / "scene.pbrt"
+    out.parent.mkdir(parents=True)
+    pipeline.write_scene(pipeline.read_file(str(src), Report()), str(out), target, rep)
+    return out, out.read_text(), " ".join(str(w) for w in rep.warnings)
+
+
+def _vec(text, name):
+    return np.array([float(x) for x in re.search(r'"rgb %s" \[ ([-\d. e]+) \]' % name, text).group(1).split()])
+
+
+def _albedo(n, k):
+    x, w = np.polynomial.legendre.leggauss(64)
+    mu = 0.5 * (x + 1)
+    return np.array([np.sum(w * mu * fresnel.conductor_reflectance(mu, a, b)) for a, b in zip(n, k)])
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_specular_reflectance_folded_into_eta_k(tmp_path, target):
+    _, text, warnings = _convert(tmp_path, target)
+    n, k = _vec(text, "eta"), _vec(text, "k")
+    assert np.allclose(_albedo(n, k), 0.3 * _albedo(ETA, K), rtol=1e-6)
+    assert "specular_reflectance folded into eta/k" in warnings
+    assert "dropped" not in warnings
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_beckmann_alpha_mapped_to_the_same_median_cone(tmp_path, target):
+    _, text, warnings = _convert(tmp_path, target)
+    a = float(re.search(r'"float roughness" \[ ([\d.e-]+) \]', text).group(1))
+    assert a == pytest.approx(0.05 * np.sqrt(np.log(2)), rel=1e-6)
+    assert "Beckmann alpha written as the Trowbridge-Reitz alpha" in warnings
+
+
+def test_without_the_factor_eta_k_are_kept(tmp_path):
+    _, text, warnings = _convert(tmp_path, "pbrt-v3", sr="")
+    assert np.allclose(_vec(text, "eta"), ETA) and np.allclose(_vec(text, "k"), K)
+    assert "specular_reflectance" not in warnings
+
+
+def test_rs_pbrt_plate_is_dimmed_by_the_factor(tmp_path):
+    tinted, _, _ = _convert(tmp_path, "pbrt-v3", name="tinted")
+    plain, _, _ = _convert(tmp_path, "pbrt-v3", sr="", name="plain")
+    a = render.render_file(str(tinted), "rs_pbrt", 16, 16, 16, 0)[4:12, 4:12].mean((0, 1))
+    b = render.render_file(str(plain), "rs_pbrt", 16, 16, 16, 0)[4:12, 4:12].mean((0, 1))
+    # a near-normal view of a uniform sky: the ratio lies between the R0 and the albedo ratios
+    r0 = np.asarray(fresnel.conductor_r0(np.array(ETA), np.array(K)))
+    x = fresnel.scaled_conductor_eta_k(np.array(ETA), np.array(K), 0.3)
+    r0_new = np.asarray(fresnel.conductor_r0(x[0], x[1]))
+    assert np.all(a / b > 0.9 * r0_new / r0) and np.all(a / b < 0.35), a / b
