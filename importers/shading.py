@@ -316,6 +316,20 @@ class Graph(TextureNodes):
     def conductor(self, p, x, y):
         n = self.node("ShaderNodeBsdfMetallic", x, y)
         ek = self.metal_eta_k(p)
+        sr = p.get("specular_reflectance", 1.0)
+        if ek is not None and not isinstance(sr, cs.TextureRef) and sr not in (1.0, (1.0, 1.0, 1.0)):
+            # Mitsuba's factor on the Fresnel term: the Metallic BSDF has none, so it is folded into
+            # the IOR/Extinction shown (same hemispherical albedo: formulas.fresnel); without it
+            # veach-mis's plates (0.3) rendered 3.3x too bright in Cycles
+            from ..core.formulas import fresnel
+            n2, k2, rms, _ = fresnel.scaled_conductor_eta_k(np.array(ek[0]), np.array(ek[1]),
+                                                            np.array(value_rgb(sr, self.report)))
+            ek = tuple(float(c) for c in n2), tuple(float(c) for c in k2)
+            self.report.warn("approximated-material", f"{self.mat_name}: conductor specular_reflectance "
+                             f"folded into the Metallic BSDF's IOR/Extinction (same albedo; rms {float(max(rms)):.3f})")
+        elif isinstance(sr, cs.TextureRef):
+            self.report.warn("approximated-material", f"{self.mat_name}: conductor specular_reflectance "
+                             "texture not shown")
         if ek is not None:
             n.fresnel_type = "PHYSICAL_CONDUCTOR"
             n.inputs["IOR"].default_value = ek[0]

@@ -93,3 +93,18 @@ def test_rs_pbrt_plate_is_dimmed_by_the_factor(tmp_path):
     x = fresnel.scaled_conductor_eta_k(np.array(ETA), np.array(K), 0.3)
     r0_new = np.asarray(fresnel.conductor_r0(x[0], x[1]))
     assert np.all(a / b > 0.9 * r0_new / r0) and np.all(a / b < 0.35), a / b
+
+
+def test_blender_view_folds_the_factor_into_ior_extinction(blender, tmp_path):
+    """The Metallic BSDF has no factor either: Blender shows the same folded eta/k (veach-mis ->
+    blender 16.5 -> 21.7 dB at 128x72, mean x1.18 -> x1.00); the stored canonical keeps the factor."""
+    from pbr_bridge.importers import blender_builder
+    src = tmp_path / "a.xml"
+    src.write_text(XML.format(sr=SR, e=", ".join(map(str, ETA)), k=", ".join(map(str, K))))
+    rep = Report()
+    blender_builder.build(pipeline.read_file(str(src), Report()), blender.context, rep, {})
+    node = blender.data.materials["plate"].node_tree.nodes["Metallic BSDF"]
+    n, k = np.array(node.inputs["IOR"].default_value), np.array(node.inputs["Extinction"].default_value)
+    assert np.allclose(_albedo(n, k), 0.3 * _albedo(ETA, K), rtol=1e-5)
+    assert node.distribution == "BECKMANN"
+    assert "specular_reflectance folded" in " ".join(str(w) for w in rep.warnings)
