@@ -76,13 +76,19 @@ class Obj:
         it was met whole the first time, so skipping it changes nothing but the work."""
         out, seen = [], set()
         stack = [o for o in reversed(tops) if not o.passthrough]
+        pop, push, add, keep = stack.pop, stack.append, seen.add, out.append
         while stack:
-            o = stack.pop()
-            if id(o) in seen:
+            o = pop()
+            i = id(o)
+            if i in seen:
                 continue
-            seen.add(id(o))
-            out.append(o)
-            stack.extend(sub for _, sub in reversed(o.nested) if not sub.passthrough)
+            add(i)
+            keep(o)
+            nested = o.nested
+            for j in range(len(nested) - 1, -1, -1):      # most objects have none
+                sub = nested[j][1]
+                if not sub.passthrough:
+                    push(sub)
         return out
 
     def record(self) -> SourceRecord:
@@ -104,12 +110,23 @@ class Obj:
         return self._record
 
 
-def build(node: Node, resolver, report, ids: dict, find_in) -> Obj:
+class Built:
+    """What :func:`build` met on the way, so that no later pass walks the tree to find it."""
+
+    def __init__(self):
+        self.ids: dict = {}          # id -> Obj
+        self.with_refs: list = []    # objects holding <ref> placeholders, in document order
+        self.serialized: list = []   # serialized shapes (read ahead on a thread pool)
+
+
+def build(node: Node, resolver, report, built: Built) -> Obj:
     """A resolved object node -> :class:`Obj` (refs collected, resolved by :func:`resolve_refs`)."""
     base_dir = node.base_dir
     a = node.attrs
     obj = Obj(node.tag, a.get("type", ""), a.get("id", ""), a.get("name", ""), node.loc, node.version, base_dir)
     obj.resolver = resolver
+    if obj.tag == "shape" and obj.type == "serialized":
+        built.serialized.append(obj)
 
     def find(fn):
         return resolver.find(fn, base_dir)
@@ -127,41 +144,44 @@ def build(node: Node, resolver, report, ids: dict, find_in) -> Obj:
         elif tag == "ref":
             if "id" not in attrs:
                 raise ConversionError("<ref> without id", c.loc)
+            if not obj.refs:
+                built.with_refs.append(obj)
             obj.refs.append((attrs.get("name", ""), attrs.get("id"), c.loc))
             nested.append((attrs.get("name", ""), None))
         elif tag in OBJECT_TAGS or tag == "spectrum":
-            nested.append((attrs.get("name", ""), build(c, resolver, report, ids, find_in)))
+            nested.append((attrs.get("name", ""), build(c, resolver, report, built)))
         else:
             raise ConversionError(f"unknown element <{tag}> inside <{node.tag}>", c.loc)
     if obj.id:
-        ids[obj.id] = obj
+        built.ids[obj.id] = obj
     return obj
 
 
-def resolve_refs(obj: Obj, ids: dict, aliases: dict, skip_report=None) -> None:
+def resolve_refs(built: Built, aliases: dict, skip_report=None) -> None:
     """Replace every reference placeholder by the object it names (ids may come later in the file).
     An unknown id is a located error; given ``skip_report`` (option ``skip_missing``) it is
     dropped from its parent with a warning there (a shape then has no BSDF, as in Mitsuba)."""
-    refs = iter(obj.refs)
-    out = []
-    for n, o in obj.nested:
-        if o is None:
-            name, rid, loc = next(refs)
-            target = ids.get(rid) or ids.get(aliases.get(rid, ""))
-            if target is None:
-                if skip_report is None:
-                    raise ConversionError(f"reference to unknown id {rid!r}", loc)
-                skip_report.warn("missing-definition", f"reference to unknown id {rid!r} dropped from <{obj.tag} "
-                                 f"type={obj.type!r}> (skip_missing; the file looks like a fragment meant to be "
-                                 "included by a scene that defines it)", loc)
-                continue
-            target._shared = True
-            out.append((name, target))
-        else:
-            resolve_refs(o, ids, aliases, skip_report)
-            out.append((n, o))
-    obj.nested = out
-    obj.refs = []
+    ids = built.ids
+    for obj in built.with_refs:
+        refs = iter(obj.refs)
+        out = []
+        for n, o in obj.nested:
+            if o is None:
+                name, rid, loc = next(refs)
+                target = ids.get(rid) or ids.get(aliases.get(rid, ""))
+                if target is None:
+                    if skip_report is None:
+                        raise ConversionError(f"reference to unknown id {rid!r}", loc)
+                    skip_report.warn("missing-definition", f"reference to unknown id {rid!r} dropped from "
+                                     f"<{obj.tag} type={obj.type!r}> (skip_missing; the file looks like a "
+                                     "fragment meant to be included by a scene that defines it)", loc)
+                    continue
+                target._shared = True
+                out.append((name, target))
+            else:
+                out.append((n, o))
+        obj.nested = out
+        obj.refs = []
 
 
 def filename(obj: Obj, ctx, key: str = "filename") -> str:

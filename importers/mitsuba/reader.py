@@ -60,37 +60,38 @@ def _read(path: str, report, options: dict | None) -> Scene:
     resolver = Resolver(report, options)
     with report.phase("parse"):
         root = resolver.load(path)
-        ids: dict = {}
+        built = objects.Built()
         top = []
         for node in root.children:
             if node.tag not in OBJECT_TAGS and node.tag != "spectrum":
                 raise ConversionError(f"unexpected element <{node.tag}> at scene level", node.loc)
-            top.append(objects.build(node, resolver, report, ids, None))
-        for o in top:
-            objects.resolve_refs(o, ids, resolver.aliases, report if resolver.skip_missing else None)
+            top.append(objects.build(node, resolver, report, built))
+        objects.resolve_refs(built, resolver.aliases, report if resolver.skip_missing else None)
         fmt = format_name(root.version)
         scene = Scene(source_path=os.path.abspath(path), source_format=fmt)
         report.source_format = fmt
         report.source_path = path
         ctx = Context(scene, report, resolver, fmt)
         ctx.options = options
-        _prefetch_serialized(top, ctx)
+        _prefetch_serialized(built.serialized, ctx)
         for o in top:
             _dispatch(o, ctx)
         for sub in objects.Obj.walk_all(top):
+            if sub.props.keys() <= sub.used:
+                continue
             for k in sub.unused():
                 ctx.warn("unsupported-parameter", f"{sub.tag} {sub.type!r}: parameter {k!r} ignored",
                          sub.props[k].location if hasattr(sub.props[k], "location") else sub.loc)
     return scene
 
 
-def _prefetch_serialized(top, ctx) -> None:
+def _prefetch_serialized(shapes_, ctx) -> None:
     """Read every referenced ``.serialized`` mesh ahead, each file opened once and its meshes
     inflated on a thread pool (zlib releases the GIL; inflating is the whole cost of this format).
     Only the shapes the scene names are read."""
     wanted: dict = {}
-    for sub in objects.Obj.walk_all(top):
-        if sub.tag == "shape" and sub.type == "serialized" and sub.props.get("filename") is not None:
+    for sub in shapes_:
+        if sub.props.get("filename") is not None:
             path = ctx.resolver.find(sub.props["filename"].value, sub.base_dir)
             idx = sub.props.get("shape_index")
             if os.path.exists(path):

@@ -30,7 +30,7 @@ def numbers(text: str, loc: Location, what: str = "value") -> list:
     try:
         # str.split() splits on the same whitespace as the separator pattern and is several
         # times faster; commas (also separators) are turned into spaces first
-        return [float(x) for x in (text.replace(",", " ") if "," in text else text).split()]
+        return list(map(float, (text.replace(",", " ") if "," in text else text).split()))
     except ValueError:
         raise ConversionError(f"bad number list in {what}: {text!r}", loc)
 
@@ -175,9 +175,13 @@ def rotation(axis, angle_deg: float, normalize: bool = True) -> np.ndarray:
     return m
 
 
+_EYE = np.eye(4)       # the start of every chain: each step multiplies into a new array
+_EYE.flags.writeable = False
+
+
 def transform(node, report) -> np.ndarray:
     """A ``<transform>`` element -> 4x4 matrix (children composed in document order)."""
-    m = np.eye(4)
+    m = _EYE
     for c in node.children:
         loc = c.loc
         if c.tag == "translate":
@@ -221,12 +225,22 @@ def transform(node, report) -> np.ndarray:
             m = t @ m
         else:
             raise ConversionError(f"unknown transform element <{c.tag}>", loc)
-    return m
+    return m.copy() if m is _EYE else m
 
 
 def parse_property(node, find, report) -> Param:
-    """One property element -> ``Param(tag, python value)``."""
-    tag, a, loc = node.tag, node.attrs, node.loc
+    """One property element -> ``Param(tag, python value)``; an error is located at the element
+    (its location made only then: most properties never need one)."""
+    try:
+        return _property(node, find, report)
+    except ConversionError as e:
+        if e.location is None:
+            e.location = node.loc
+        raise
+
+
+def _property(node, find, report) -> Param:
+    tag, a, loc = node.tag, node.attrs, None
     if tag == "transform":
         return Param("transform", transform(node, report))
     if tag in ("point", "vector"):

@@ -21,7 +21,6 @@ from __future__ import annotations
 import os
 import re
 import xml.parsers.expat
-from dataclasses import dataclass, field
 
 from ...core.report import ConversionError
 from ...core.scene import Location
@@ -31,6 +30,7 @@ OBJECT_TAGS = {"scene", "shape", "bsdf", "emitter", "sensor", "film", "rfilter",
 PROPERTY_TAGS = {"integer", "float", "boolean", "string", "rgb", "srgb", "spectrum", "blackbody",
                  "point", "vector", "transform", "color"}
 
+_DIRECTIVES = {"default", "path", "alias", "include"}     # resolved while reading, never kept
 _CAMEL = re.compile(r"([a-z0-9])([A-Z])")
 _SUBST = re.compile(r"\$([A-Za-z_][A-Za-z0-9_]*)")
 
@@ -57,14 +57,23 @@ def format_name(version: tuple) -> str:
     return f"mitsuba-0.{min(version[1], 6)}"
 
 
-@dataclass(slots=True)       # slots: one node per element, created and read many times per import
 class Node:
-    tag: str
-    attrs: dict
-    loc: Location
-    children: list = field(default_factory=list)
-    version: tuple = (3, 0, 0)
-    base_dir: str = ""        # the folder of the file the element came from (set by Resolver)
+    """One resolved element.  Its :class:`Location` is made on first use (objects keep theirs in
+    their source record; a property's is needed only for an error): most elements never ask."""
+    __slots__ = ("tag", "attrs", "path", "line", "column", "children", "version", "base_dir", "_loc")
+
+    def __init__(self, tag, attrs, path, line, column, children, version=(3, 0, 0), base_dir=""):
+        self.tag, self.attrs, self.path, self.line, self.column = tag, attrs, path, line, column
+        self.children, self.version, self.base_dir = children, version, base_dir
+        self._loc = None
+        # base_dir: the folder of the file the element came from
+
+    @property
+    def loc(self) -> Location:
+        loc = self._loc
+        if loc is None:
+            loc = self._loc = Location(self.path, self.line, self.column)
+        return loc
 
     def get(self, key, default=None):
         return self.attrs.get(key, default)
@@ -151,11 +160,13 @@ class Resolver:
         out: list = []
         version = (3, 0, 0)
         params, subst, aliases = self.params, self._subst, self.aliases
+        dollars = b"$" in data or b"&#" in data     # (memchr: most files substitute nothing)
 
         def start(tag, attrs):     # expat hands a fresh attribute dict per element: kept, not copied
             nonlocal version
-            loc = Location(path, parser.CurrentLineNumber, parser.CurrentColumnNumber + 1)
+            line, column = parser.CurrentLineNumber, parser.CurrentColumnNumber + 1
             if not stack:
+                loc = Location(path, line, column)
                 version = parse_version(attrs.get("version", ""))
                 if into is None:
                     if tag != "scene":
@@ -163,7 +174,8 @@ class Resolver:
                     if not version:
                         raise ConversionError("the <scene> has no valid version attribute", loc)
                     self.search_paths.append(base_dir)
-                    node = Node("scene", dict(attrs), loc, [], version)
+                    node = Node("scene", dict(attrs), path, line, column, [], version)
+                    node._loc = loc
                     out.append(node)
                     push(node)
                     return
@@ -177,35 +189,32 @@ class Resolver:
                 if parent is None:
                     push(None)
                     return
-            for v in attrs.values():
-                if "$" in v:
-                    if not subst(attrs, tag, loc, stack):
-                        push(None)
-                        return
-                    break
-            if tag == "default":
-                if "name" not in attrs or "value" not in attrs:
-                    raise ConversionError("<default> needs name and value", loc)
-                params.setdefault(attrs["name"], attrs["value"])
-                push(None)
-                return
-            if tag == "path":
-                self.search_paths.append(os.path.normpath(os.path.join(base_dir, attrs.get("value", ""))))
-                push(None)
-                return
-            if tag == "alias":
-                aliases[attrs.get("as", "")] = attrs.get("id", "")
-                push(None)
-                return
-            if tag == "include":
-                self._include(attrs, loc, base_dir, parent)
+            if dollars:
+                for v in attrs.values():
+                    if "$" in v:
+                        if not subst(attrs, tag, Location(path, line, column), stack):
+                            push(None)
+                            return
+                        break
+            if tag in _DIRECTIVES:
+                loc = Location(path, line, column)
+                if tag == "default":
+                    if "name" not in attrs or "value" not in attrs:
+                        raise ConversionError("<default> needs name and value", loc)
+                    params.setdefault(attrs["name"], attrs["value"])
+                elif tag == "path":
+                    self.search_paths.append(os.path.normpath(os.path.join(base_dir, attrs.get("value", ""))))
+                elif tag == "alias":
+                    aliases[attrs.get("as", "")] = attrs.get("id", "")
+                else:
+                    self._include(attrs, loc, base_dir, parent)
                 push(None)
                 return
             if tag == "lookAt":
                 tag = "lookat"
             if version[0] < 2 and "name" in attrs:
                 attrs["name"] = snake_case(attrs["name"])
-            node = Node(tag, attrs, loc, [], version, base_dir)
+            node = Node(tag, attrs, path, line, column, [], version, base_dir)
             parent.children.append(node)
             push(node)
 
