@@ -455,3 +455,14 @@ def upper_illuminance_latlong(img, fmt: str = "blender") -> float:
     row_mid = np.where((th[:-1] < math.pi / 2) & (th[1:] > math.pi / 2),
                        (2.0 * math.pi / w) * 0.5 * (1.0 - np.sin(th[:-1]) ** 2), 0.0)
     return float(np.sum(y.sum(axis=1) * (row + row_mid)))
+
+
+def apply_image_gamma(img, gamma: float) -> np.ndarray:
+    """The linear radiance a renderer that decodes an image with ``gamma`` reads from it:
+    ``sign(x) |x|^gamma`` per channel (LuxCore ImageMap: pow(value, gamma) on every image,
+    float EXR included, default 2.2 for an infinite light; Mitsuba 0.6 bitmap/envmap ``gamma``
+    overrides the file's own the same way).  Baking it lets a renderer without the parameter
+    (Mitsuba 3's envmap) read the same radiance from a float image.  Domain: any finite value
+    (HDR values above 1 grow, as in LuxCore); exact to float32 rounding."""
+    a = np.asarray(img, dtype=np.float32)
+    return (np.sign(a) * np.abs(a) ** np.float32(gamma)).astype(np.float32)

@@ -196,3 +196,80 @@ def sun_irradiance(sun_color_rgb, gain: float, turbidity: float, zenith_deg: flo
     ``luxcore_sun_irradiance`` times them (domain and bound as that table)."""
     return np.asarray(luxcore_sun_irradiance(turbidity, zenith_deg)) * np.asarray(sun_color_rgb, float) * float(gain)
 
+
+
+#: Mitsuba 3.9.1 ``sunsky`` (``scalar_rgb``), [turbidity][sun zenith angle] on the LuxCore grid
+#: (``LUXCORE_SUN_TURBIDITY`` x ``LUXCORE_SUN_ZENITH_DEG``), measured on this machine: the sun
+#: alone (``sky_scale`` 0) as the normal irradiance pi x the radiance of a white diffuse
+#: rectangle facing the sky's zenith, over cos(theta_s) (4x4 px, 64 spp, ``direct``); the sky
+#: alone (``sun_scale`` 0) as the horizontal irradiance of an ``irradiancemeter`` rectangle
+#: (16384 spp).  Negative channels near the horizon (the Hosek-Wilkie RGB fit) set to 0.
+#: Frame fact found the same way: the sky's zenith is its local +Z (a sun_direction (0, 1, 0)
+#: without to_world is on the horizon and renders black), so a Y-up scene needs a to_world.
+MITSUBA3_SUN = np.array([
+    [[1.544, 1.309, 1.035], [1.526, 1.28, 0.985], [1.497, 1.232, 0.9063], [1.433, 1.131, 0.7517], [1.339, 0.9899, 0.5621], [1.087, 0.6641, 0.2358], [0.7633, 0.3459, 0.04637], [0.3842, 0.1072, 0]],
+    [[1.52, 1.288, 1.018], [1.499, 1.255, 0.9668], [1.465, 1.203, 0.8861], [1.39, 1.093, 0.7278], [1.28, 0.9421, 0.5363], [0.9936, 0.6025, 0.2153], [0.6419, 0.2863, 0.03866], [0.2621, 0.07079, 0]],
+    [[1.482, 1.252, 0.9915], [1.456, 1.215, 0.9374], [1.413, 1.156, 0.8532], [1.321, 1.033, 0.69], [1.188, 0.868, 0.4961], [0.8574, 0.5134, 0.1853], [0.4828, 0.2097, 0.02874], [0.1397, 0.03565, 0]],
+    [[1.414, 1.188, 0.9437], [1.379, 1.144, 0.8855], [1.322, 1.074, 0.7955], [1.202, 0.9311, 0.6251], [1.035, 0.7457, 0.4294], [0.6526, 0.3817, 0.1404], [0.2819, 0.1167, 0.01644], [0.04007, 0.00913, 0]],
+    [[1.297, 1.08, 0.8623], [1.248, 1.025, 0.7977], [1.17, 0.9388, 0.7002], [1.011, 0.7696, 0.5217], [0.8045, 0.5646, 0.3296], [0.3971, 0.2226, 0.08476], [0.1044, 0.03946, 0.00583], [0.00366, 0.00067, 0]],
+    [[1.026, 0.8336, 0.6745], [0.9524, 0.7599, 0.6005], [0.8398, 0.6507, 0.4945], [0.6318, 0.4584, 0.3191], [0.4044, 0.265, 0.1606], [0.1051, 0.0526, 0.02185], [0.00698, 0.00206, 0.00035], [1e-05, 0, 0]],
+])
+MITSUBA3_SKY = np.array([
+    [[0.148, 0.2669, 0.4591], [0.1341, 0.2333, 0.4382], [0.1252, 0.2192, 0.3997], [0.1139, 0.1957, 0.3288], [0.1006, 0.1683, 0.2616], [0.0815, 0.1247, 0.1695], [0.06704, 0.09003, 0.1051], [0.05289, 0.05984, 0.0569]],
+    [[0.2011, 0.2961, 0.4715], [0.1686, 0.268, 0.4647], [0.1608, 0.2512, 0.4212], [0.1443, 0.2212, 0.3419], [0.1246, 0.1872, 0.269], [0.09693, 0.1355, 0.1716], [0.07586, 0.09537, 0.1055], [0.05642, 0.06065, 0.05648]],
+    [[0.2519, 0.3381, 0.5013], [0.226, 0.3232, 0.5119], [0.2181, 0.3007, 0.455], [0.1934, 0.2605, 0.3606], [0.1633, 0.2166, 0.2794], [0.1203, 0.1511, 0.1752], [0.08831, 0.1022, 0.1061], [0.05997, 0.06102, 0.05562]],
+    [[0.359, 0.4441, 0.5373], [0.3329, 0.4223, 0.5852], [0.3144, 0.3887, 0.5126], [0.2704, 0.3212, 0.3911], [0.2227, 0.2564, 0.2934], [0.1548, 0.1712, 0.1792], [0.105, 0.1108, 0.1065], [0.0628, 0.06138, 0.0541]],
+    [[0.4996, 0.5395, 0.6052], [0.5065, 0.5887, 0.7015], [0.4693, 0.5271, 0.5977], [0.3766, 0.3996, 0.4304], [0.2911, 0.2972, 0.309], [0.1883, 0.1872, 0.1805], [0.1193, 0.1158, 0.1042], [0.06284, 0.0593, 0.05134]],
+    [[0.7429, 0.7805, 0.7785], [0.9359, 0.9679, 0.9327], [0.7801, 0.7687, 0.7485], [0.5121, 0.5009, 0.4878], [0.3526, 0.339, 0.3222], [0.205, 0.188, 0.1711], [0.1188, 0.1059, 0.09173], [0.05507, 0.05019, 0.04386]],
+])
+
+
+#: LuxCore 2.11.2 ``sky2`` alone (gain 1, default ground), [turbidity][sun zenith angle] on the same
+#: grid: horizontal irradiance pi x the radiance of a white matte plane facing up (4x4 px, 64 spp,
+#: one thread), measured on this machine.  Kept as rendered, negative channels included (sky2
+#: with the sun at the exact zenith renders a red deficit for T >= 4, and near the horizon).
+#: It is ~3.4x ``preetham_horizontal_irradiance`` x ``luxcore_sky2_scale`` (T 2, zenith 12.3 deg:
+#: 41.8e3 against 12.2e3 in luminance; a second measurement, lux1 fullcornell's sky2 at gain 0.5,
+#: agrees): the Preetham-based table does not reproduce sky2's absolute level.
+LUXCORE_SKY2_HORIZONTAL = np.array([
+    [[9822, 44220, 60871], [33261, 43812, 45480], [30596, 38436, 36541], [23514, 29663, 26861], [18845, 22650, 18491], [14522, 14126, 6872], [11124, 7846, 1238], [7767, 2947, -554]],
+    [[15540, 33608, 68922], [32330, 39759, 42531], [28904, 34881, 32491], [21347, 25439, 23128], [16562, 17951, 15247], [12484, 9900, 5115], [9524, 4947, 687], [5918, 1603, -551]],
+    [[-1706, 30324, 57615], [27572, 33002, 40006], [27321, 29150, 30358], [19922, 20894, 19387], [14258, 13818, 11073], [9948, 6447, 2771], [7119, 2754, -66], [3848, 694, -494]],
+    [[-18750, 9804, 55536], [21026, 20584, 33842], [22749, 19673, 23255], [16802, 14467, 12495], [11433, 9131, 5238], [6016, 3209, 176], [3370, 881, -577], [1933, 102, -355]],
+    [[-7773, 9913, 20797], [9847, 11018, 24407], [15290, 14237, 17894], [15301, 13110, 8653], [10827, 8147, 2772], [3848, 2080, -184], [1908, 466, -379], [855, 26, -238]],
+    [[-4476, 10872, 18184], [15589, 16651, 17021], [18633, 17376, 14217], [14988, 12123, 6289], [8405, 5240, 1290], [978, -210, -241], [-543, -664, -390], [-624, -464, -346]],
+], dtype=np.float64)
+
+
+def preetham_horizontal_irradiance(turbidity: float, zenith_deg: float, height: int = 128) -> np.ndarray:
+    """RGB irradiance on a horizontal plane under ``preetham_sky_latlong`` (sun in the x-z
+    plane): sum over texels of L cos(theta) dOmega, dOmega = (2 pi / W)(pi / H) sin(theta).
+    Domain as ``preetham_sky_latlong``; error: the midpoint rule at this height (<0.5% at 128)."""
+    z = math.radians(float(zenith_deg))
+    img = preetham_sky_latlong(height, (math.sin(z), 0.0, math.cos(z)), turbidity).astype(np.float64)
+    h, w = img.shape[:2]
+    theta = np.pi * (np.arange(h) + 0.5) / h
+    weight = np.clip(np.cos(theta), 0.0, None) * np.sin(theta) * (2 * np.pi / w) * (np.pi / h)
+    return (img * weight[:, None, None]).sum(axis=(0, 1))
+
+
+def mitsuba3_sunsky_scales_for_luxcore(turbidity: float, zenith_deg: float) -> tuple:
+    """(sun_scale, sky_scale) that bring a Mitsuba 3 ``sunsky`` to LuxCore's daylight units
+    (a LuxCore sun of gain 1; LuxCore ``sky2`` of gain 1) at this turbidity and sun zenith angle.
+
+    Formula: sun_scale = Y(``luxcore_sun_irradiance``) / Y(``MITSUBA3_SUN``), sky_scale =
+    Y(``LUXCORE_SKY2_HORIZONTAL``) / Y(``MITSUBA3_SKY``), Y the luminance (``lights.luminance``),
+    every table bilinear on the common grid.  Mitsuba's scales are one float each: the colours
+    of the models differ (LuxCore's sun is Preetham's, bluer than Mitsuba's Hosek-Wilkie sun:
+    1.3x in blue at the zenith, more near the horizon; sky2 at the exact zenith is redder) and
+    are not carried.  Range: sun 5e4-7.6e4 above 30 deg of elevation; sky 1.5e5-1.8e5 at T 2,
+    less for hazier skies.  Domain T in [2, 10], zenith in [0, 85] deg (clamped; Mitsuba's sun
+    is ~0 below 2 deg of elevation).  Error: the tables' noise (~1%) and their interpolation."""
+    from .lights import luminance
+    zen = float(np.clip(zenith_deg, 0.0, 85.0))
+    mi_sun = _bilinear(MITSUBA3_SUN, turbidity, zen, LUXCORE_SUN_ZENITH_DEG)
+    mi_sky = _bilinear(MITSUBA3_SKY, turbidity, zen, LUXCORE_SUN_ZENITH_DEG)
+    lux_sun = np.asarray(luxcore_sun_irradiance(turbidity, zen))
+    lux_sky = _bilinear(LUXCORE_SKY2_HORIZONTAL, turbidity, zen, LUXCORE_SUN_ZENITH_DEG)
+    return (luminance(lux_sun) / luminance(mi_sun),
+            max(luminance(lux_sky), 0.0) / luminance(mi_sky))

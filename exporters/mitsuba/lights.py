@@ -9,11 +9,16 @@ projector emit along +z (``frames.camera_from_blender``); the envmap frame is
 """
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from ...core.formulas import envmap as envf
 from ...core.formulas import frames
+from ...core.formulas import sky as skyf
+from ...core.formulas.lights import luminance
 from ...core.scene import TextureRef
+from ...importers.pbrt.envimage import read_image, write_exr
 from .xmlout import E, num, record_element
 
 
@@ -22,6 +27,18 @@ _SUNSKY_V3 = {"turbidity", "albedo", "sun_scale", "sky_scale", "sun_direction", 
 _SUNSKY_V06 = {"turbidity", "albedo", "year", "month", "day", "hour", "minute", "second", "latitude", "longitude",
                "timezone", "sun_direction", "stretch", "resolution", "scale", "sun_scale", "sky_scale",
                "sun_radius_scale", "extend", "matrix"}
+
+
+def _lum(color, tinted: list, what: str) -> float:
+    """A colour's luminance; a colour that is not grey is noted in ``tinted``."""
+    if isinstance(color, (int, float)):
+        return float(color)
+    if isinstance(color, (tuple, list)) and len(color) == 3 and all(isinstance(c, (int, float)) for c in color):
+        if max(color) != min(color):
+            tinted.append(what)
+        return luminance(color)
+    tinted.append(what + " (not an RGB value: 1 used)")
+    return 1.0
 
 
 def _m(matrix):
@@ -117,6 +134,7 @@ class LightsMixin:
             if sun_scale != 1.0:
                 params["sun_scale"] = sun_scale
             params["sky_scale"] = 0.0
+            params.setdefault("matrix", tuple(np.eye(4).ravel()))   # the sky's zenith is local +Z
             self.warn("approximated-light", f"sun {light.name!r} written as Mitsuba 3 sunsky with sky_scale 0 "
                       "(Mitsuba 3's Hosek-Wilkie sun, not 0.6's)")
             if dropped:
@@ -129,6 +147,50 @@ class LightsMixin:
             return record_element(o, src)
         self.warn("unsupported-feature", f"{light.kind} light {light.name!r} not written")
         return None
+
+    def _gamma_baked(self, filename: str, gamma: float):
+        """A float environment image read with ``gamma`` (LuxCore's infinite light, Mitsuba 0.6's
+        envmap ``gamma``) written linearised beside the scene (formulas.envmap.apply_image_gamma),
+        so both versions read the same radiance without the parameter (Mitsuba 3 has none, and
+        its 0.x upgrade step rejects it); the written reference, or None (not a float image, or
+        unreadable: the caller writes the parameter or warns)."""
+        if os.path.splitext(filename)[1].lower() not in (".exr", ".pfm") or not os.path.isfile(filename):
+            return None
+        img = read_image(filename)
+        if img is None:
+            return None
+        stem = os.path.splitext(os.path.basename(filename))[0]
+        rel = f"textures/{stem}_gamma{gamma:g}_linear.exr"
+        path = os.path.join(self.dir, *rel.split("/"))
+        write_exr(path, envf.apply_image_gamma(img, gamma))
+        self.files.append(path)
+        self.warn("approximated-light", f"environment image {os.path.basename(filename)!r} read with gamma "
+                                        f"{gamma:g}: written linearised (x^{gamma:g}) as {rel} (no gamma parameter)")
+        return rel
+
+    def _lux_sunsky_units(self, w, params):
+        """A LuxRender/LuxCore sky (and sun) in Mitsuba 3 units: sun_scale and sky_scale from
+        the measured irradiance ratios (formulas.sky.mitsuba3_sunsky_scales_for_luxcore),
+        times the world's gains (LuxRender sunsky ``gain`` = World.scale, LuxCore sky
+        ``gain`` = World.color, the sun's ``sun_gain``/``sun_color``); Mitsuba's scales are
+        floats, so colours are carried as their luminance (warned)."""
+        p = w.params
+        sun, _, zenith_deg = skyf.sun_and_zenith(p.get("sun_direction"), w.matrix)
+        turbidity = float(p.get("turbidity", 2.2))
+        k_sun, k_sky = skyf.mitsuba3_sunsky_scales_for_luxcore(float(p.get("sun_turbidity", turbidity)),
+                                                                zenith_deg)
+        _, k_sky = skyf.mitsuba3_sunsky_scales_for_luxcore(turbidity, zenith_deg)
+        tinted = []
+        sky_gain = float(w.scale) * _lum(w.color, tinted, "sky colour")
+        params["sky_scale"] = float(params.get("sky_scale", 1.0)) * k_sky * sky_gain
+        if w.kind == "sun_sky":
+            sun_gain = float(w.scale) * float(p.get("sun_gain", 1.0)) * _lum(p.get("sun_color", 1.0), tinted,
+                                                                             "sun colour")
+            params["sun_scale"] = float(params.get("sun_scale", 1.0)) * k_sun * sun_gain
+        self.warn("approximated-light", f"{p.get('sky_type') or p.get('light_type') or w.kind} sky in LuxCore "
+                  f"units written as Mitsuba 3 sunsky scaled to LuxCore's measured irradiances (T={turbidity:g}, "
+                  f"zenith {zenith_deg:.1f} deg, formulas.sky.mitsuba3_sunsky_scales_for_luxcore)"
+                  + (f"; {', '.join(tinted)} carried as luminance" if tinted else ""))
 
     def _sky_params(self, e, params):
         o = self.out
@@ -156,26 +218,37 @@ class LightsMixin:
             e.add(self.emit_color("radiance", self._scaled(w.color, w.scale)))
         elif w.kind == "envmap":
             e = o.obj("emitter", "envmap")
-            e.add(o.string("filename", self.texture_file(w.filename)))
+            gamma = w.params.get("gamma")
+            baked = self._gamma_baked(w.filename, float(gamma)) if gamma is not None and float(gamma) != 1.0 \
+                else None
+            e.add(o.string("filename", baked or self.texture_file(w.filename)))
             if w.scale != 1.0:
                 e.add(o.float("scale", w.scale))
             # no matrix: Blender's default orientation, which is not Mitsuba's
             e.add(o.transform("to_world", envf.mitsuba_from_blender(_m(w.matrix))))
-            if "gamma" in w.params and not self.v3:
-                e.add(o.float("gamma", w.params["gamma"]))
-            elif float(w.params.get("gamma", 1.0)) != 1.0:
-                self.warn("approximated-light", f"environment image gamma {w.params['gamma']:g} not applied "
+            if gamma is not None and not self.v3 and baked is None:
+                e.add(o.float("gamma", gamma))
+            elif baked is None and gamma is not None and float(gamma) != 1.0:
+                self.warn("approximated-light", f"environment image gamma {float(gamma):g} not applied "
                                                 "(Mitsuba 3's envmap has no gamma)")
         elif w.kind in ("sky", "sun_sky"):
-            plugin = "sunsky" if (self.v3 or w.kind == "sun_sky") else "sky"
+            # 0.6 too writes a sky as sunsky with sunScale 0 (0.6's sunsky is its sun + sky, the
+            # same parameters): exact in 0.6, and mitsuba 3's upgrade step has no "sky" plugin
+            plugin = "sunsky"
             if self.v3 and w.kind == "sky":
                 self.warn("approximated-light", "sky written as Mitsuba 3 sunsky")
             e = o.obj("emitter", plugin)
             params = dict(w.params)
             keep = _SUNSKY_V3 if self.v3 else _SUNSKY_V06
             params = {k: v for k, v in params.items() if k in keep}
-            if self.v3 and w.kind == "sky" and "sun_scale" not in params:
+            if w.kind == "sky" and "sun_scale" not in params:
                 params["sun_scale"] = 0.0  # Mitsuba 3 has only sunsky: switch its sun off
+            if self.v3:
+                # Mitsuba 3's sky has its zenith on local +Z (measured, formulas.sky.MITSUBA3_SKY):
+                # the Blender frame itself, so to_world is the world matrix taken to Mitsuba's frame
+                params.setdefault("matrix", tuple(np.asarray(_m(w.matrix), float).ravel()))
+                if w.source is not None and w.source.format.startswith("lux"):
+                    self._lux_sunsky_units(w, params)
             dropped = sorted(set(w.params) - set(params))
             if dropped:
                 self.warn("unsupported-parameter", f"{plugin} parameters {dropped} have no Mitsuba "

@@ -198,10 +198,9 @@ class MaterialWriter:
             e.add(*[o.ref(c) for c in kids[:1]])
         elif k == "bump":
             h, scale = p.get("height"), p.get("scale", 1.0)
-            t = self.w.scene.textures.get(h.name) if isinstance(h, TextureRef) else None
-            if t is not None and t.kind == "scale" and isinstance(t.params.get("tex"), TextureRef) \
-                    and isinstance(t.params.get("scale", 1.0), (int, float)) and isinstance(scale, (int, float)):
-                h, scale = t.params["tex"], scale * t.params.get("scale", 1.0)   # bumpmap has its own scale
+            folded = self.bump_scale_fold(h)
+            if folded is not None and isinstance(scale, (int, float)):
+                h, scale = folded[0], scale * folded[1]       # bumpmap has its own scale
             if not isinstance(h, TextureRef) or h.name not in self.w.tex_ids:
                 self.w.warn("approximated-material", f"{mat.name}: bump height not writable; bump dropped")
                 e = o.obj("bsdf", "blendbsdf", mid)      # the bare child under this name (weight 0)
@@ -252,6 +251,19 @@ class MaterialWriter:
             self.w.warn("approximated-material", f"{mat.name}: {k} material written as a grey diffuse")
             e = o.obj("bsdf", "diffuse", mid)
         return e
+
+    def bump_scale_fold(self, h):
+        """(inner texture, float factor) when bump height ``h`` is a scale texture of a texture by a
+        constant float (a LuxRender/LuxCore ``bumpmap-scale`` constant included), else None."""
+        t = self.w.scene.textures.get(h.name) if isinstance(h, TextureRef) else None
+        if t is None or t.kind != "scale":
+            return None
+        a, b = self.w.constant_of(t.params.get("tex", 1.0)), self.w.constant_of(t.params.get("scale", 1.0))
+        if not isinstance(a, TextureRef):
+            a, b = b, a
+        if isinstance(a, TextureRef) and isinstance(b, (int, float)):
+            return a, float(b)
+        return None
 
     def _fix_refs(self, e):
         for c in e.children:

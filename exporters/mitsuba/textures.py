@@ -26,6 +26,50 @@ class TextureWriter:
     def scalar(self, e, name, v, default=None):
         self.w.mw.scalar(e, name, v, default)
 
+    def aliases(self) -> dict:
+        """Scale textures written as the texture they scale: a factor of 1 (exact; e.g. LuxRender's
+        ``Kd-scale`` constant 1 around every image), and for Mitsuba 3, which has no scale texture,
+        any constant factor (dropped, warned).  {name: the name written in its place}."""
+        s, out = self.w.scene, {}
+        other_use = set()         # textures read elsewhere than as a bump height the bumpmap folds
+        for m in s.materials.values():
+            for k, v in m.params.items():
+                if isinstance(v, TextureRef) and not (m.kind == "bump" and k == "height" and
+                                                      self.w.mw.bump_scale_fold(v) is not None):
+                    other_use.add(v.name)
+        for t in s.textures.values():
+            other_use.update(v.name for v in t.params.values() if isinstance(v, TextureRef))
+        for light in list(s.lights) + [o.emission for o in s.objects if o.emission is not None]:
+            if isinstance(light.color, TextureRef):
+                other_use.add(light.color.name)
+        if s.world is not None and isinstance(s.world.color, TextureRef):
+            other_use.add(s.world.color.name)
+        for name in sorted(s.textures):
+            t = s.textures[name]
+            if t.kind != "scale":
+                continue
+            a, b = self.w.constant_of(t.params.get("tex", 1.0)), self.w.constant_of(t.params.get("scale", 1.0))
+            if not isinstance(a, TextureRef):
+                a, b = b, a                      # tex x scale commutes
+            if not isinstance(a, TextureRef) or isinstance(b, TextureRef) or a.name not in s.textures:
+                continue
+            one = bool(np.allclose(np.asarray(b, float), 1.0, rtol=0, atol=1e-12)) \
+                if isinstance(b, (int, float, tuple)) else False
+            if not one and name not in other_use:
+                pass                             # only bump heights read it: their bumpmap scales
+            elif not one and not self.out.v3:
+                continue                         # 0.6 writes its scale texture
+            elif not one:
+                self.w.warn("approximated-texture", f"texture {name!r}: scale factor {b} dropped (Mitsuba 3 "
+                            f"has no scale texture); {a.name!r} written in its place")
+            out[name] = a.name
+        for name in list(out):                  # chains: the last texture that is written
+            seen = {name}
+            while out[name] in out and out[name] not in seen:
+                seen.add(out[name])
+                out[name] = out[out[name]]
+        return out
+
     def texture(self, tex, tid: str) -> E | None:
         o, p = self.out, tex.params
         m = tex.mapping or {}

@@ -63,6 +63,12 @@ MITSUBA3_PLUGINS = frozenset("""
     volpath volpathmis volume""".split())
 #: 0.x elements the upgrade step refuses whatever their type (../shared/notes/RENDERERS.md)
 _V06_ONLY_TAGS = {"srgb", "blackbody"}
+def _plain(v) -> bool:
+    """A float or an RGB tuple (not a texture or a spectrum)."""
+    return isinstance(v, (int, float)) or (isinstance(v, tuple) and len(v) == 3 and
+                                            all(isinstance(x, (int, float)) for x in v))
+
+
 _FILTERS = {"box", "tent", "gaussian", "mitchell", "catmullrom", "lanczos"}
 _FILTER_SYNONYMS = {"triangle": "tent", "sinc": "lanczos"}      # pbrt / Lux names of the same filters
 
@@ -106,7 +112,16 @@ class SceneWriter(LightsMixin, GeometryMixin):
         """A reference to a constant texture becomes its value (Mitsuba has no constant texture);
         anything else is returned as it is."""
         t = self.scene.textures.get(v.name) if isinstance(v, TextureRef) else None
-        return t.params.get("value", 1.0) if t is not None and t.kind == "constant" else v
+        if t is not None and t.kind == "constant":
+            return t.params.get("value", 1.0)
+        if t is not None and t.kind == "scale":
+            # a scale of two constants is their product (Mitsuba 3 has no scale texture)
+            a, b = self.constant_of(t.params.get("tex", 1.0)), self.constant_of(t.params.get("scale", 1.0))
+            if _plain(a) and _plain(b):
+                prod = np.broadcast_to(np.asarray(a, float), (3,)) * np.broadcast_to(np.asarray(b, float), (3,))
+                return float(prod[0]) if isinstance(a, (int, float)) and isinstance(b, (int, float)) \
+                    else tuple(float(x) for x in prod)
+        return v
 
     def resolve_tex(self, v):
         """``constant_of``, and a reference to a texture that was not written becomes 0.5 (warned)."""
@@ -134,7 +149,12 @@ class SceneWriter(LightsMixin, GeometryMixin):
         for name in sorted(s.materials):
             self.claim(name, self.mat_ids)
         self.inline_tex = self.emitter_textures()
+        aliases = self.tw.aliases()
+        for name, target in aliases.items():
+            self.tex_ids[name] = self.tex_ids[target]
         for name in sorted(s.textures):
+            if name in aliases:
+                continue
             e = self.tw.texture(s.textures[name], self.tex_ids[name])
             if e is not None and name in self.inline_tex:
                 continue        # written inside its emitter (see emit_color)
@@ -143,6 +163,9 @@ class SceneWriter(LightsMixin, GeometryMixin):
                 del self.tex_ids[name]
             else:
                 root.add(e)
+        for name, target in aliases.items():
+            if target not in self.tex_ids:
+                del self.tex_ids[name]
         for name in self.material_order():
             root.add(self.mw.material(s.materials[name], self.mat_ids[name]))
         for name in sorted(s.media):

@@ -99,7 +99,9 @@ def convert(obj, ctx) -> None:
                 params[k] = obj.value(k)
         if obj.has("sun_direction"):
             params["sun_direction"] = tuple(frames.point_to_blender(obj.value("sun_direction")))
-        if obj.has("to_world"):
+        if obj.has("to_world") and not np.allclose(frames.object_to_blender(m), np.eye(4), rtol=0, atol=1e-12):
+            # (the Mitsuba writer gives every Mitsuba 3 sky the to_world of Blender's frame, whose
+            # zenith is the sky's local +Z: that identity in Blender's frame is no parameter)
             params["matrix"] = tuple(np.round(frames.object_to_blender(m), 12).ravel())
         if t == "sun" or (t == "sunsky" and params.get("sky_scale") == 0.0 and ctx.fmt == "mitsuba-3"):
             # A Mitsuba 3 sunsky whose sky is switched off is a sun (Mitsuba 3 has no sun plugin)
