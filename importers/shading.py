@@ -96,6 +96,9 @@ class Graph(TextureNodes):
             t = self.node("ShaderNodeBsdfTransparent", x - X0, y)
             g = self.node("ShaderNodeBsdfGlossy", x - X0, y - 200)
             g.inputs["Roughness"].default_value = 0.0
+            # the tints of the two lobes (LuxCore archglass kt / kr, Mitsuba's specular_*)
+            self.set_input(t.inputs["Color"], p.get("specular_transmittance"), x - X0, y)
+            self.set_input(g.inputs["Color"], p.get("specular_reflectance"), x - X0, y - 200)
             self._normal(g, normal)
             self.link(fres.outputs[0], n.inputs[0])
             self.link(t.outputs[0], n.inputs[1])
