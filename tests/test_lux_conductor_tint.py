@@ -24,9 +24,9 @@ XML = """<scene version="3.0.0">
 </scene>""".format(e=", ".join(map(str, ETA)), k=", ".join(map(str, K)))
 
 
-def _convert(tmp_path, target, name):
+def _convert(tmp_path, target, name, xml=XML):
     src = tmp_path / "plate.xml"
-    src.write_text(XML)
+    src.write_text(xml)
     rep = Report()
     files = pipeline.write_scene(pipeline.read_file(str(src), Report()), str(tmp_path / name), target, rep)
     text = "".join(open(f, errors="replace").read() for f in files if f.endswith((".scn", ".lxs")))
@@ -38,10 +38,13 @@ def _vec(text, pattern):
 
 
 def test_luxcore_metal2_nk_carry_the_specular_reflectance(tmp_path):
-    text, warnings = _convert(tmp_path, "luxcore", "s.cfg")
+    """A coloured factor is folded (a grey one is an exact mix: tests/test_lux_scaled_conductor.py)."""
+    tint = np.array([0.3, 0.4, 0.5])
+    text, warnings = _convert(tmp_path, "luxcore", "s.cfg", XML.replace('value="0.3, 0.3, 0.3"',
+                                                                         'value="0.3, 0.4, 0.5"'))
     n = _vec(text, r"\.n = ([-\d. e]+)\n")
     k = _vec(text, r"\.k = ([-\d. e]+)\n")
-    want = 0.3 * np.asarray(fresnel.conductor_r0(np.array(ETA), np.array(K)))
+    want = tint * np.asarray(fresnel.conductor_r0(np.array(ETA), np.array(K)))
     assert np.allclose(fresnel.conductor_r0(n, k), want, rtol=1e-6)
     assert "specular_reflectance" in warnings
 

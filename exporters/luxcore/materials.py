@@ -5,7 +5,7 @@ import os
 
 from ...core.formulas import roughness as rough_f
 from ...core.formulas import textures as tex_f
-from ...core.scene import MATERIAL_PARAMS, TextureRef
+from ...core.scene import MATERIAL_PARAMS, Material, TextureRef
 from ...importers.luxcore import materials as rmat
 from ...importers.luxcore import textures as rtex
 from ...importers.luxcore.names import PRESET_TO_LUX_METAL, lux_preset
@@ -60,6 +60,10 @@ def write_material(sink: Sink, scene, mat, out_name: str, report, emission=None,
         if w.kind == "normal_map" and "normal" in w.params:
             sink.set(prefix + "normaltex", color(w.params["normal"], sink, out_name + "_normal", "unbounded"))
     src = mat.source if (mat.source is not None and mat.source.format == "luxcore") else None
+    grey = _grey_specular_factor(mat)
+    if grey is not None and not wrappers and emission is None and not any(media) and lux_type(mat) == "metal2":
+        _scaled_conductor(sink, scene, mat, grey, out_name, report)
+        return
     if mat.kind == "passthrough":
         if src is None:
             report.warn("unsupported-feature", f"material {mat.name!r} (pass-through from "
@@ -84,6 +88,39 @@ def write_material(sink: Sink, scene, mat, out_name: str, report, emission=None,
         sink.set(prefix + "volume.interior", '"' + sink.name("volume", media[0]) + '"')
     if media[1]:
         sink.set(prefix + "volume.exterior", '"' + sink.name("volume", media[1]) + '"')
+
+
+def _grey_specular_factor(mat):
+    """A conductor's constant grey ``specular_reflectance`` s < 1 (Mitsuba's factor on the
+    Fresnel term), else None."""
+    if mat.kind != "conductor":
+        return None
+    sr = mat.params.get("specular_reflectance")
+    if sr is None or isinstance(sr, TextureRef):
+        return None
+    rgb = (float(sr),) * 3 if isinstance(sr, (int, float)) else tuple(float(x) for x in sr)
+    if max(rgb) - min(rgb) > 1e-9 or not 0.0 <= rgb[0] < 1.0 - 1e-12:
+        return None
+    return rgb[0]
+
+
+def _scaled_conductor(sink, scene, mat, s, out_name, report):
+    """s x conductor, exactly: LuxCore ``mix`` (``(1 - amount) material1 + amount material2``,
+    LuxCore SDL reference "mix") of the plain metal2 and a black matte (kd 0 reflects nothing),
+    amount 1 - s.  Folding s into n/k kept only the normal-incidence reflectance (grazing still
+    tends to 1): veach-mis's plates (s 0.3, seen at grazing angles) rendered x1.45 too bright
+    (LuxCore 25.7 -> 27.2 dB against Mitsuba 3 at 64x36/256 spp, mean x1.049 -> x1.012)."""
+    plain = Material(mat.name, mat.kind, {k: v for k, v in mat.params.items() if k != "specular_reflectance"},
+                     list(mat.children), mat.source)
+    metal, black = sink.name("material", out_name + "_conductor"), sink.name("material", out_name + "_black")
+    write_material(sink, scene, plain, metal, report)
+    sink.set(f"scene.materials.{black}.type", '"matte"')
+    sink.set(f"scene.materials.{black}.kd", "0 0 0")
+    prefix = f"scene.materials.{out_name}."
+    sink.set(prefix + "type", '"mix"')
+    sink.set(prefix + "material1", '"' + metal + '"')
+    sink.set(prefix + "material2", '"' + black + '"')
+    sink.set(prefix + "amount", fmt_float(1.0 - s))
 
 
 def _canonical(sink, scene, mat, prefix, out_name, report):
@@ -116,10 +153,15 @@ def _canonical(sink, scene, mat, prefix, out_name, report):
     if t in rmat.ROUGH:
         au, av = p.get("alpha_u", 0.0), p.get("alpha_v", p.get("alpha_u", 0.0))
         if not isinstance(au, TextureRef) and not isinstance(av, TextureRef):
+            if p.get("distribution", "beckmann") == "beckmann":
+                # Schlick's distribution is GGX: the GGX alpha with the Beckmann lobe's median cone
+                au, av = rough_f.beckmann_to_ggx_alpha(au), rough_f.beckmann_to_ggx_alpha(av)
             au, av = rough_f.alpha_to_lux_roughness(au, av)
             if p.get("distribution", "beckmann") != "ggx" and max(au, av) > 0:
                 report.warn("approximated-material", f"{mat.name!r}: {p.get('distribution', 'beckmann')} "
-                            "roughness written as LuxCore's Schlick (GGX) distribution")
+                            "roughness written as LuxCore's Schlick (GGX) distribution"
+                            + (" (alpha x0.833, formulas.roughness.beckmann_to_ggx_alpha)"
+                               if p.get("distribution", "beckmann") == "beckmann" else ""))
         sink.set(prefix + "uroughness", color(au, sink, out_name))
         sink.set(prefix + "vroughness", color(av, sink, out_name))
     if t == "metal2":

@@ -109,6 +109,11 @@ def _canonical(out, scene, mat, t, name, report) -> list:
             if p.get("distribution", "beckmann") != want and max(au, av) > 0:
                 report.warn("approximated-material", f"{mat.name!r}: {p.get('distribution', 'beckmann')} "
                             f"roughness written for LuxRender {t} ({want}-like)")
+            src = p.get("distribution", "beckmann")
+            if t in rmat.SCHLICK and src == "beckmann":     # Schlick is GGX: same median cone
+                au, av = rough_f.beckmann_to_ggx_alpha(au), rough_f.beckmann_to_ggx_alpha(av)
+            elif t in rmat.BLINN and src == "ggx":          # Blinn is Beckmann-like
+                au, av = rough_f.ggx_to_beckmann_alpha(au), rough_f.ggx_to_beckmann_alpha(av)
             if t in rmat.SCHLICK:
                 au, av = rough_f.alpha_to_lux_roughness(au, av)
             else:
