@@ -51,6 +51,22 @@ _TABLE = {
         "sky":      "AAKKKKA",
         "sun_sky":  "AAKKKKA",
     },
+    "texture": {
+        "image":        "KKKKKKK",
+        "constant":     "KKKKKKK",
+        "checkerboard": "KKKKKKK",   # Mitsuba: 2D native, a 3D checkerboard is baked
+        "scale":        "KKKAKKK",
+        "mix":          "KKAAKKK",
+        "fbm":          "KKAAKKA",
+        "wrinkled":     "KKAAKKA",
+        "windy":        "KKAAKKA",
+        "marble":       "KKAAKKA",
+        "dots":         "KKAAKKD",
+        "uv":           "KDAAKKK",
+        "bilerp":       "KKDDDDD",
+        "brick":        "DDDDKKD",
+        "vertex_color": "DDKKDDK",
+    },
     "shape": {
         "mesh":        "KKKKKKK",
         "sphere":      "KKKKKAA",
@@ -66,9 +82,31 @@ _TABLE = {
 }
 _WORD = {"K": K, "A": A, "D": D}
 
+_MITSUBA = ("mitsuba-0.6", "mitsuba-3")
+_BAKED = "baked to an image (exporters/bake.py)"
+#: (category, kind) -> {target: how it is approximated or what replaces it}; the README shows these
+_HOW = {
+    ("texture", "checkerboard"): {t: "3D: " + _BAKED for t in _MITSUBA},
+    ("texture", "scale"): {"mitsuba-0.6": "float factor (a colour factor as its mean)",
+                           "mitsuba-3": "factor 1 exact, a bump height's in the bumpmap scale, another "
+                                        "constant factor dropped; of procedural textures: " + _BAKED},
+    ("texture", "mix"): {t: "of procedural/constant inputs: " + _BAKED + "; else 0.5" for t in _MITSUBA},
+    **{("texture", k): {**{t: _BAKED for t in _MITSUBA}, "cycles": "Blender noise"}
+       for k in ("fbm", "wrinkled", "windy", "marble")},
+    ("texture", "dots"): {**{t: _BAKED for t in _MITSUBA}, "cycles": "mid grey"},
+    ("texture", "uv"): {**{t: _BAKED for t in _MITSUBA}, "pbrt-v4": "written as pbrt-v3's uv class, "
+                                                                    "which pbrt-v4 lacks"},
+    ("texture", "bilerp"): {**{t: "0.5" for t in _MITSUBA}, "luxrender": "constant 0.5",
+                            "luxcore": "constant 0.5", "cycles": "mid grey"},
+    ("texture", "brick"): {"pbrt-v3": "constant", "pbrt-v4": "constant", "mitsuba-0.6": "0.5",
+                           "mitsuba-3": "0.5", "cycles": "mid grey"},
+    ("texture", "vertex_color"): {"pbrt-v3": "constant", "pbrt-v4": "constant", "luxrender": "constant",
+                                  "luxcore": "constant 0.5"},
+}
+
 
 def category_of(kind: str) -> str:
-    """The first category that has ``kind`` (material before light, world, shape)."""
+    """The first category that has ``kind`` (material before light, world, texture, shape)."""
     for cat, kinds in _TABLE.items():
         if kind in kinds:
             return cat
@@ -91,6 +129,11 @@ def support(kind: str, target: str, category: str = "", source_format: str = "")
     if row is None:
         return D
     return _WORD[row[TARGETS.index(target)]]
+
+
+def how(kind: str, target: str, category: str = "") -> str:
+    """How ``target`` approximates ``kind`` (or what stands for a dropped one), "" when not noted."""
+    return _HOW.get((category or category_of(kind), kind), {}).get(target, "")
 
 
 def table(kind: str, category: str = "", source_format: str = "") -> list:

@@ -14,10 +14,19 @@ def markdown() -> str:
     _loader.load()
     from pbr_bridge.core import support
     lines = ["| kind | " + " | ".join(support.TARGETS) + " |", "|---|" + "---|" * len(support.TARGETS)]
+    notes: list = []                  # support.how texts, numbered in order of first use
     for cat, kinds in support._TABLE.items():
         for kind in kinds:
-            cells = [_MARK[v] for _, v in support.table(kind, cat)]
+            cells = []
+            for target, v in support.table(kind, cat):
+                note = support.how(kind, target, cat)
+                if note and note not in notes:
+                    notes.append(note)
+                cells.append(_MARK[v] + (f" [{notes.index(note) + 1}]" if note else ""))
             lines.append(f"| {cat}: `{kind}` | " + " | ".join(cells) + " |")
+    if notes:
+        lines.append("")
+        lines += [f"[{i}] {n}" + ("  " if i < len(notes) else "") for i, n in enumerate(notes, 1)]
     return "\n".join(lines)
 
 
