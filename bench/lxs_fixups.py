@@ -29,6 +29,13 @@ The defects (../shared/notes/RENDERERS.md, checked here on the lux1-* scenes) an
    renamed ``glossy``.
 12. Emitting materials keep LuxCore's AUTO direct light sampling, which skips small lights:
    set to ENABLED (as the LuxCore writer does for lights from other formats).
+13. ``shinymetal`` becomes a grey matte (kd 0.9): LuxRender 1.x's shinymetal (materials/
+   shinymetal.cpp) is a Blinn(1/u) microfacet lobe with FresnelConductor(FresnelApproxEta(Ks),
+   k 0) plus a specular lobe with FresnelConductor(FresnelApproxEta(Kr), 0).  After parsing it is
+   LuxCore ``mix`` (amount a = max Kr / (max Ks + max Kr)) of a ``metal2`` with a ``fresnelcolor``
+   Ks / (1 - a) and the Blinn roughness as GGX (formulas.roughness: blinn_exponent_to_alpha,
+   beckmann_to_ggx_alpha) and a ``mirror`` with kr Kr / a: each lobe's normal-incidence
+   reflectance is kept; the Fresnel rise of the mirror lobe toward grazing is not (approximation).
 Not a defect but LuxRender 1.x semantics that ParseLXS keeps: an area light without
 ``"float power"``/``"float efficacy"`` is normalised to 100 W x 17 lm/W over its area
 (LuxRender's AreaLight: gain *= power * efficacy / (area * pi * Y(L)) when both are > 0).
@@ -268,6 +275,66 @@ def _doublesides(path):
     return out
 
 
+def _shinymetals(text):
+    """13: {name: params} of the ``shinymetal`` named materials of the rewritten text."""
+    out = {}
+    toks = [m.group(0) for m in _TOKEN.finditer(text) if not m.group(0).startswith("#")]
+    for kw, args in _statements(toks):
+        if kw == "MakeNamedMaterial" and args:
+            p = _params(args[1:])
+            if [v.strip('"') for v in p.get("type", [])] == ["shinymetal"]:
+                out[args[0].strip('"')] = p
+    return out
+
+
+def _rgb3(p, key, default):
+    v = p.get(key)
+    if v is None:
+        return np.full(3, default)
+    try:
+        x = np.array([float(t) for t in v], dtype=np.float64)
+    except ValueError:          # a texture name
+        return None
+    return np.resize(x, 3)
+
+
+def _shinymetal_props(name, p):
+    """LuxCore properties (key -> value list) standing for LuxRender 1.x's shinymetal ``p``."""
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    import _loader
+    _loader.load()
+    from pbr_bridge.core.formulas import roughness as rough_f
+    ks, kr = _rgb3(p, "Ks", 1.0), _rgb3(p, "Kr", 1.0)
+    if ks is None or kr is None:
+        print(f"lxs_fixups: shinymetal {name} with a textured Ks/Kr left as ParseLXS made it", file=sys.stderr)
+        return {}
+    ks, kr = np.clip(ks, 0.0, 1.0), np.clip(kr, 0.0, 1.0)       # shinymetal.cpp clamps both
+    u, v = _num(p, "uroughness", 0.1), _num(p, "vroughness", _num(p, "uroughness", 0.1))
+    gu, gv = (float(rough_f.beckmann_to_ggx_alpha(rough_f.blinn_exponent_to_alpha(1.0 / max(r, 1e-6))))
+              for r in (u, v))
+    total = ks.max() + kr.max()
+    a = kr.max() / total if total > 0 else 0.5
+    if total > 1:
+        print(f"lxs_fixups: shinymetal {name}: Ks + Kr exceeds 1; lobes clipped to 1", file=sys.stderr)
+    glossy, mirror, fres = f"__bench_shiny_{name}_g", f"__bench_shiny_{name}_s", f"__bench_shiny_{name}_f"
+    g_kr = np.clip(ks / (1 - a), 0, 1) if a < 1 else np.zeros(3)
+    s_kr = np.clip(kr / a, 0, 1) if a > 0 else np.zeros(3)
+    return {
+        f"scene.textures.{fres}.type": ["fresnelcolor"],
+        f"scene.textures.{fres}.kr": [float(x) for x in g_kr],
+        f"scene.materials.{glossy}.type": ["metal2"],
+        f"scene.materials.{glossy}.fresnel": [fres],
+        f"scene.materials.{glossy}.uroughness": [gu],
+        f"scene.materials.{glossy}.vroughness": [gv],
+        f"scene.materials.{mirror}.type": ["mirror"],
+        f"scene.materials.{mirror}.kr": [float(x) for x in s_kr],
+        f"scene.materials.{name}.type": ["mix"],
+        f"scene.materials.{name}.material1": [glossy],
+        f"scene.materials.{name}.material2": [mirror],
+        f"scene.materials.{name}.amount": [float(a)],
+    }
+
+
 def _group(tokens):
     line = []
     for t in tokens:
@@ -335,6 +402,21 @@ def parse_lxs_fixed(pyluxcore, path):
         fixed.Set(pyluxcore.Property(key + "type", ["twosided"]))
         fixed.Set(pyluxcore.Property(key + "frontmaterial", [front]))
         fixed.Set(pyluxcore.Property(key + "backmaterial", [back]))
+
+    # 13: shinymetal (ParseLXS: grey matte) as a mix of its two lobes; the parts are defined
+    # before the mix (LuxCore resolves names in order)
+    for name, p in _shinymetals(text).items():
+        key = f"scene.materials.{name}."
+        if not fixed.IsDefined(key + "type"):
+            continue
+        props = _shinymetal_props(name, p)
+        if not props:
+            continue
+        for k in list(fixed.GetAllNames(key)):
+            if not k.startswith(key + "emission"):
+                fixed.Delete(k)
+        for k, v in props.items():
+            fixed.Set(pyluxcore.Property(k, v))
 
     # 4 and 5: each object gets its real material, and emission only inside an area light's scope.
     prefix = "scene.materials.LUXCORE_MATERIAL_LUXCORE_OBJECT_"

@@ -52,3 +52,18 @@ WorldEnd
     # the quad faces -y (towards the camera) with its back or its front: either way coloured, not grey
     assert max(c[0], c[1]) > 4 * min(c[0], c[1]) + 0.01, c
 
+
+
+def test_shinymetal_is_its_two_lobes_not_grey(tmp_path):
+    """13: ParseLXS made shinymetal a grey matte (kd 0.9). LuxRender 1.x's shinymetal is a glossy
+    lobe of normal reflectance Ks plus a mirror lobe of Kr (shinymetal.cpp): under a white
+    environment the sphere's centre reflects Ks + Kr, and nothing where both are 0 (blue)."""
+    body = HEAD.format(filter="") + """Material "shinymetal" "color Ks" [{ks}] "color Kr" [{kr}]
+Shape "sphere" "float radius" [1]
+WorldEnd
+"""
+    (tmp_path / "s.lxs").write_text(body.format(ks="0.6 0.6 0", kr="0.4 0.4 0"))
+    (tmp_path / "m.lxs").write_text(body.format(ks="0 0 0", kr="0.5 0.5 0.5"))
+    s, m = _centre(tmp_path / "s.lxs"), _centre(tmp_path / "m.lxs")
+    assert s[2] < 0.02 and 0.85 < s[0] < 1.05, s          # grey matte: 0.9 in every channel
+    assert np.allclose(m, 0.5, atol=0.03), m               # the mirror lobe alone: Kr
