@@ -221,10 +221,17 @@ def _preetham_sky(nt, bg, wd: cs.World, color, report):
     turbidity = float(p.get("turbidity", 2.2))
     sky = nt.nodes.new("ShaderNodeTexSky")
     sky.location = (-300, 0)
-    sky.sky_type = "PREETHAM"
+    model = p.get("sky_type") or p.get("light_type") or wd.kind
+    hosek = model == "sky2" and wd.source is not None and wd.source.format == "luxcore"
+    sky.sky_type = "HOSEK_WILKIE" if hosek else "PREETHAM"
     sky.turbidity = min(max(turbidity, 1.0), 10.0)
     sky.sun_direction = tuple(sun)
-    tint = skyf.sky_tint(color, 1.0, turbidity, zenith, _is_lux(wd)) / skyf.CYCLES_PREETHAM_PER_CD
+    if hosek:       # LuxCore's sky2 is the Hosek-Wilkie model: Cycles' own, scaled as measured
+        ga = p.get("ground_albedo", 0.0)        # LuxCore's default 0 (Cycles' is 0.3)
+        sky.ground_albedo = min(max(float(np.mean(value_rgb(ga, report))), 0.0), 1.0)
+        tint = np.asarray(color, dtype=np.float64) / cycles.CYCLES_HOSEK_PER_LUXCORE_SKY2
+    else:
+        tint = skyf.sky_tint(color, 1.0, turbidity, zenith, _is_lux(wd)) / skyf.CYCLES_PREETHAM_PER_CD
     rgb, mag = _split(tuple(float(c) for c in tint))
     bg.inputs["Strength"].default_value = float(wd.scale) * mag
     src = sky.outputs["Color"]
@@ -236,9 +243,12 @@ def _preetham_sky(nt, bg, wd: cs.World, color, report):
         mix.inputs[7].default_value = (*rgb, 1.0)
         src = mix.outputs[2]
     nt.links.new(src, bg.inputs["Color"])
-    model = p.get("sky_type") or p.get("light_type") or wd.kind
-    how = "LuxCore sky2's measured irradiance" if _is_lux(wd) else "the Preetham model's cd/m^2 (units not converted)"
-    report.warn("approximated-light", f"{model} sky shown with Cycles' Preetham sky (T={turbidity:g}) at {how}"
+    if hosek:
+        what, how = "Hosek-Wilkie", "LuxCore's scale measured against it (per direction within ~12%)"
+    else:
+        what = "Preetham"
+        how = "LuxCore sky2's measured irradiance" if _is_lux(wd) else "the Preetham model's cd/m^2 (units not converted)"
+    report.warn("approximated-light", f"{model} sky shown with Cycles' {what} sky (T={turbidity:g}) at {how}"
                 + ("" if np.allclose(up, (0, 0, 1)) else "; its tilted zenith shown as +Z"))
 
 

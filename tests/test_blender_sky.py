@@ -150,7 +150,8 @@ def test_warnings_carry_the_phase_they_were_given_in(blender, tmp_path):
     with Cycles' Preetham model) and which the export (the benchmark reads only the latter for a
     non-Blender target)."""
     r = pipeline.convert(scene_path("luxcore", "scenes", "sky", "sky2.cfg"), str(tmp_path / "x.pbrt"), "pbrt-v3")
-    phases = {w.phase for w in r.warnings if "Preetham sky" in w.message and "Cycles" in w.message}
+    phases = {w.phase for w in r.warnings if ("Preetham sky" in w.message or "Hosek-Wilkie sky" in w.message)
+                  and "Cycles" in w.message}
     assert phases == {"build"}
     assert {w.phase for w in r.warnings} >= {"build", "write"}
     assert all("phase" in d for d in r.as_dict()["warnings"])

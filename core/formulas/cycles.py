@@ -187,3 +187,13 @@ def luxcore_caps_to_bounces(max_bounces: int, total: int, diffuse: int, glossy: 
     note = "" if not capped else ("LuxCore's path depths shown as Cycles' " + "/".join(capped) +
                                   " bounce limits (LuxCore stops at a surface that can scatter a capped kind)")
     return out, note
+
+
+# --- LuxCore sky2 as Cycles' Hosek-Wilkie sky ----------------------------------------------
+#: Cycles' Hosek-Wilkie Sky Texture (strength 1) over LuxCore 2.11's sky2 (gain 1), both the
+#: Hosek-Wilkie model: measured pixel by pixel (64x48, 90 deg camera 19 deg above the horizon,
+#: Cycles' ground albedo 0 as LuxCore's default) at sun (0.3, 0.4, 0.6), turbidity 2.2: mean
+#: 1.40e-5 / 1.40e-5 / 1.38e-5 (R/G/B), per-pixel spread 5-7%; sun (-0.5, 0.7, 0.25), turbidity 5:
+#: 1.47e-5 / 1.43e-5 / 1.39e-5, spread 10-12%.  (Cycles' Preetham at the measured sky2 irradiance
+#: instead: per-pixel spread 14-22%, mean 0.90-0.99.)  Bound: ~5% on the mean, ~12% per direction.
+CYCLES_HOSEK_PER_LUXCORE_SKY2 = 1.41e-5
