@@ -166,7 +166,7 @@ def convert(obj, ctx, parent: str = "") -> str:
     if key in ctx.material_names:
         return ctx.material_names[key]
     base = obj.id or obj.type or "bsdf"     # ``parent`` kept for a later naming after the parent
-    name = ctx.scene.unique_name(ctx.scene.materials, base)
+    name = ctx.unique_name(ctx.scene.materials, base)
     ctx.material_names[key] = name
     ctx.scene.materials[name] = Material(name, "passthrough")   # placeholder against cycles
     t = obj.type.lower()

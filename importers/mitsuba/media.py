@@ -68,7 +68,7 @@ def convert(obj, ctx) -> str:
     key = id(obj)
     if key in ctx.medium_names:
         return ctx.medium_names[key]
-    name = ctx.scene.unique_name(ctx.scene.media, obj.id or obj.type or "medium")
+    name = ctx.unique_name(ctx.scene.media, obj.id or obj.type or "medium")
     ctx.medium_names[key] = name
     params: dict = {}
     t = obj.type

@@ -18,16 +18,16 @@ from .xmltree import OBJECT_TAGS, PROPERTY_TAGS, Node, format_name
 class Obj:
     _shared = False          # True once a <ref> points at this object
     resolver = None          # set by build(): resolves file names for record()
+    _record = None           # the source record, made once
+    passthrough = False      # kept as a record only: its parameters are not "ignored"
+    refs = ()                # (name, id, loc) before resolution: a list once a <ref> is met
 
     def __init__(self, tag, type_, id_, name, loc, version, base_dir):
         self.tag, self.type, self.id, self.name = tag, type_, id_, name
         self.props: dict = {}        # name -> Param
         self.nested: list = []       # (name or "", Obj), references resolved
-        self.refs: list = []         # (name, id, loc) before resolution
         self.loc, self.version, self.base_dir = loc, version, base_dir
-        self._record = None
         self.used: set = set()
-        self.passthrough = False     # kept as a record only: its parameters are not "ignored"
 
     def has(self, key) -> bool:
         self.used.add(key)
@@ -105,8 +105,8 @@ class Obj:
                 key = n or f"_{i}_{o.tag}"
                 params[key] = Param("ref", o.id) if getattr(o, "_shared", False) and o.id else \
                     Param("object", o.record())
-            self._record = SourceRecord(format=format_name(self.version), directive=self.tag, type=self.type,
-                                        params=params, location=self.loc)
+            # positional: a dataclass called with keywords costs three times as much, per object
+            self._record = SourceRecord(format_name(self.version), self.tag, self.type, params, self.loc)
         return self._record
 
 
@@ -117,6 +117,7 @@ class Built:
         self.ids: dict = {}          # id -> Obj
         self.with_refs: list = []    # objects holding <ref> placeholders, in document order
         self.serialized: list = []   # serialized shapes (read ahead on a thread pool)
+        self.all: list = []          # every object built
 
 
 def build(node: Node, resolver, report, built: Built) -> Obj:
@@ -125,6 +126,7 @@ def build(node: Node, resolver, report, built: Built) -> Obj:
     a = node.attrs
     obj = Obj(node.tag, a.get("type", ""), a.get("id", ""), a.get("name", ""), node.loc, node.version, base_dir)
     obj.resolver = resolver
+    built.all.append(obj)
     if obj.tag == "shape" and obj.type == "serialized":
         built.serialized.append(obj)
 
@@ -146,6 +148,7 @@ def build(node: Node, resolver, report, built: Built) -> Obj:
                 raise ConversionError("<ref> without id", c.loc)
             if not obj.refs:
                 built.with_refs.append(obj)
+                obj.refs = []
             obj.refs.append((attrs.get("name", ""), attrs.get("id"), c.loc))
             nested.append((attrs.get("name", ""), None))
         elif tag in OBJECT_TAGS or tag == "spectrum":

@@ -34,6 +34,20 @@ class Context:
         self.group_names: dict = {}
         self.mesh_names: dict = {}
         self.prefetched: dict = {}     # (realpath, shape_index) -> Mesh read ahead
+        self._name_hint: dict = {}     # (table id, base) -> the index of the last name given
+
+    def unique_name(self, table: dict, base: str) -> str:
+        """``Scene.unique_name`` (``base``, ``base.002``, ...: the first one free) without trying
+        again, for the n-th anonymous ``diffuse``, the n - 1 names taken before it: tables only
+        grow during a read, so every name below the last one given is still taken."""
+        key = (id(table), base)
+        i = self._name_hint.get(key, 1)
+        name = base if i == 1 else f"{base}.{i:03d}"
+        while name in table:
+            i += 1
+            name = f"{base}.{i:03d}"
+        self._name_hint[key] = i
+        return name
 
     def warn(self, code, message, loc=None):
         self.report.warn(code, message, loc)
@@ -68,7 +82,7 @@ def _read(path: str, report, options: dict | None) -> Scene:
             top.append(objects.build(node, resolver, report, built))
         objects.resolve_refs(built, resolver.aliases, report if resolver.skip_missing else None)
         fmt = format_name(root.version)
-        scene = Scene(source_path=os.path.abspath(path), source_format=fmt)
+        scene = Scene(os.path.abspath(path), fmt)          # source_path, source_format
         report.source_format = fmt
         report.source_path = path
         ctx = Context(scene, report, resolver, fmt)
@@ -76,13 +90,20 @@ def _read(path: str, report, options: dict | None) -> Scene:
         _prefetch_serialized(built.serialized, ctx)
         for o in top:
             _dispatch(o, ctx)
-        for sub in objects.Obj.walk_all(top):
-            if sub.props.keys() <= sub.used:
-                continue
-            for k in sub.unused():
-                ctx.warn("unsupported-parameter", f"{sub.tag} {sub.type!r}: parameter {k!r} ignored",
-                         sub.props[k].location if hasattr(sub.props[k], "location") else sub.loc)
+        # ignored parameters, warned in the order of a walk of the scene (most scenes have none:
+        # a flat look over every object first spares the walk)
+        if any(not o.props.keys() <= o.used for o in built.all):
+            _warn_unused(top, ctx)
     return scene
+
+
+def _warn_unused(top, ctx) -> None:
+    for sub in objects.Obj.walk_all(top):
+        if sub.props.keys() <= sub.used:
+            continue
+        for k in sub.unused():
+            ctx.warn("unsupported-parameter", f"{sub.tag} {sub.type!r}: parameter {k!r} ignored",
+                     sub.props[k].location if hasattr(sub.props[k], "location") else sub.loc)
 
 
 def _prefetch_serialized(shapes_, ctx) -> None:

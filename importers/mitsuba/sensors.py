@@ -40,7 +40,8 @@ def sensor(obj, ctx) -> None:
     s = ctx.scene
     r = s.render
     t = obj.type
-    m = np.asarray(obj.value("to_world", np.eye(4)), dtype=np.float64)
+    m = obj.value("to_world")     # (np.eye only when absent: a default argument would build it every call)
+    m = np.eye(4) if m is None else np.asarray(m, dtype=np.float64)
     proj = _PROJECTION.get(t)
     if proj is None:
         ctx.warn("unsupported-plugin", f"sensor type {t!r} is not a camera; kept as a pass-through record", obj.loc)

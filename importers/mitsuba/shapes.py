@@ -118,7 +118,7 @@ def convert(obj, ctx, group: list | None = None) -> None:
     m = obj.value("to_world")     # (np.eye only when absent: a default argument would build it every call)
     m = np.eye(4) if m is None else np.asarray(m, dtype=np.float64)
     if t == "shapegroup":
-        name = ctx.scene.unique_name(ctx.scene.instance_groups, obj.id or "shapegroup")
+        name = ctx.unique_name(ctx.scene.instance_groups, obj.id or "shapegroup")
         g = InstanceGroup(name)
         ctx.scene.instance_groups[name] = g
         ctx.group_names[id(obj)] = name
@@ -181,7 +181,8 @@ def convert(obj, ctx, group: list | None = None) -> None:
         ctx.scene.passthrough.append(obj.record())
         return
     shape = Shape(kind, params, mesh, bool(obj.value("flip_normals", False)), obj.record())
-    o = Object(obj.id or t, frames.object_to_blender(m), shape, source=obj.record())
+    o = Object(obj.id or t, frames.object_to_blender(m), shape)
+    o.source = obj.record()       # (set after: a dataclass called with keywords costs more, per object)
     b = obj.child("bsdf")
     if b is not None:
         o.material = bsdfs.convert(b, ctx)

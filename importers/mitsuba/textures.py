@@ -64,7 +64,7 @@ def convert(obj, ctx, value_type: str = "color") -> str:
         if value_type == "float":
             ctx.scene.textures[name].value_type = "float"
         return name
-    name = ctx.scene.unique_name(ctx.scene.textures, obj.id or obj.type or "texture")
+    name = ctx.unique_name(ctx.scene.textures, obj.id or obj.type or "texture")
     ctx.texture_names[key] = name
     t = obj.type.lower()
     params: dict = {}

@@ -143,7 +143,7 @@ class Resolver:
         over a raw tree): defaults, ``$name``, ``<path>``, ``<alias>`` and includes are applied
         in document order, as the resolution of a whole raw tree did."""
         path = os.path.abspath(path)
-        self.stack.append(os.path.realpath(path))
+        self.stack.append(path)           # (real paths compared only when an include is met)
         self.files.append(path)
         root = self._stream(path, None)
         self.stack.pop()
@@ -281,8 +281,8 @@ class Resolver:
         path = self.find(fn, base_dir)
         if not os.path.exists(path):
             raise ConversionError(f"included file {fn!r} not found", loc)
-        real = os.path.realpath(path)
-        if real in self.stack:
+        real = self.realpath(path)
+        if real in [self.realpath(p) for p in self.stack]:
             raise ConversionError(f"include cycle: {fn!r} includes itself", loc)
         self.stack.append(real)
         self.files.append(path)
