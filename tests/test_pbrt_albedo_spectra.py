@@ -60,3 +60,23 @@ def test_rs_pbrt_renders_the_flat_grey_grey(tmp_path):
     # the E-balanced constant sky times a grey plate: red/blue ratio as Mitsuba's RGB render
     # (1.205/0.909 = 1.33 from the light alone), not 1.77 (the light's tint twice)
     assert 1.2 < c[0] / c[2] < 1.45, c
+
+
+def test_luxcore_global_mapping_becomes_the_texture_ctm(tmp_path):
+    """LuxCore globalmapping3d (texture point = M p) -> a CTM around the pbrt Texture: pbrt-v3
+    inside TransformBegin (an AttributeEnd would drop the texture: pbrt-v3 keeps named textures in
+    the graphics state), pbrt-v4 inside AttributeBegin."""
+    from conftest import scene_path
+    src = scene_path("luxcore", "scenes", "bump", "bump-proc.cfg")
+    for target, begin in (("pbrt-v3", "TransformBegin"), ("pbrt-v4", "AttributeBegin")):
+        out = tmp_path / target / "s.pbrt"
+        out.parent.mkdir()
+        pipeline.write_scene(pipeline.read_file(src, Report()), str(out), target, Report())
+        text = out.read_text()
+        m = re.search(begin + r'\n    Transform \[ ([-\d. e]+) \]\nTexture "bumpmap" "float" "fbm"', text)
+        assert m, text[:800]
+        ctm = np.array([float(x) for x in m.group(1).split()]).reshape(4, 4).T
+        # pbrt world point of the Blender/LuxCore point (1, 2, 3): (1, 3, -2) with the Y-up basis;
+        # the texture point is M p = 20 p + 40
+        p_pbrt = np.array([1.0, 3.0, -2.0, 1.0])
+        assert np.allclose(np.linalg.solve(ctm, p_pbrt)[:3], 20 * np.array([1, 2, 3]) + 40)

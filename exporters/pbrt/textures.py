@@ -100,4 +100,39 @@ def texture_statement(w, t) -> str:
     for k in ("v1", "v2"):
         if k in mp:
             pl.add("vector3", k, " ".join(f"{x:.9g}" for x in mp[k]))
-    return f"Texture {string(t.name)} {string(space)} {string(cls)}{pl.lines()}"
+    text = f"Texture {string(t.name)} {string(space)} {string(cls)}{pl.lines()}"
+    ctm = _texture_space(w, t, cls)
+    if ctm is None:
+        return text
+    from .emit import nums
+    # pbrt-v3 keeps named textures in the graphics state, so an AttributeEnd would drop the
+    # texture again (measured: rs_pbrt renders the bump flat): TransformBegin keeps only the CTM.
+    # pbrt-v4 deprecates TransformBegin and keeps textures outside the graphics state.
+    begin, end = ("AttributeBegin", "AttributeEnd") if v4 else ("TransformBegin", "TransformEnd")
+    return f"{begin}\n    Transform [ {nums(ctm.T.ravel())} ]\n{text}\n{end}"
+
+
+def _texture_space(w, t, cls):
+    """The CTM to write around a 3-D texture so that pbrt's texture space (WorldToTexture = CTM^-1,
+    pbrt-v3 api.cpp / IdentityMapping3D) is the source's: LuxCore ``globalmapping3d``
+    ``transformation`` M (texture point = M p_world, exporters/bake.py mapping3d) in the source's
+    world frame: CTM = (pbrt world from Blender) (Blender from source world) M^-1.  None when the
+    texture is 2-D, not procedural, or already at the identity."""
+    import numpy as np
+    from ...core.formulas import frames
+    from ...core.formulas import procedural as proc
+    if cls not in proc.KINDS or not proc.is_3d(t.kind, t.params):
+        return None
+    from ..bake import _Baker
+    kind, m = _Baker.mapping3d(None, t)
+    if kind != "global":
+        w.report.warn("approximated-texture", f"texture {t.name!r}: {kind} 3-D mapping written as pbrt's "
+                                              "world texture space")
+        return None
+    fmt = t.source.format if t.source is not None else "pbrt"
+    try:
+        src = frames.world_to_blender(fmt)
+    except Exception:
+        src = frames.world_to_blender("pbrt")
+    ctm = frames.world_from_blender("pbrt") @ src @ np.linalg.inv(np.asarray(m, dtype=np.float64))
+    return None if np.allclose(ctm, np.eye(4), atol=1e-12) else ctm
