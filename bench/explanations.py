@@ -388,4 +388,9 @@ RULED_OUT: list = [
              "renders the same, 36.56 dB) and the roughness (0.01 or 0.316 instead of 0.1 leaves the "
              "Mitsuba render 1.8x as bright); LuxCore's bounce caps (6/6/6 instead of 4/4/6: 36.53 dB "
              "from the source, the conversions unchanged)"),
+    # subdivision helper (session 3)
+    RuledOut("killeroo-simple (pbrt-v3)", "luxcore",
+             "the killeroo's loopsubdiv: the export carries pbrt's refined mesh (formulas.subdivision; "
+             "its points render bit-identically to rs_pbrt's own loopsubdiv, tests/test_subdivision_render.py), "
+             "26.73 -> 27.69 dB aligned at 128 px; the rest of the gap is elsewhere"),
 ]
