@@ -4,8 +4,10 @@
 Which target has which scheme natively (so no pre-subdivision is needed):
 
 * pbrt-v3/v4 ``loopsubdiv``: Loop with pbrt's rules (``formulas.subdivision``, scheme "pbrt");
-* LuxRender 1.x ``loopsubdiv``: LuxRender's shape is pbrt's (it was forked from pbrt 1), so a
-  pbrt or LuxRender loopsubdiv is written natively there;
+* LuxRender 1.x ``loopsubdiv``: pbrt's rules (LuxRender shapes/loopsubdiv.cpp: the same odd/even
+  and boundary weights, the same limit push, uvs refined alike, normals Cross(T, S), i.e. along
+  the winding as ours; its ``displacementmap``/``dmsharpboundary`` extras stay LuxRender-only,
+  warned for other targets), so a pbrt or LuxRender loopsubdiv is written natively there;
 * LuxCore ``subdiv`` shape modifier: OpenSubdiv Loop with Loop's original weights, control
   boundary vertices held as corners and no push to the limit (slg/shapes/subdiv.cpp): NOT
   pbrt's result, so a pbrt/LuxRender loopsubdiv is pre-subdivided for LuxCore, and a LuxCore
@@ -108,6 +110,12 @@ def for_target(scene, target: str, report):
         report.warn("subdivided-mesh", f"{o.name!r}: {what} applied for {target}, which has no such "
                     f"subdivision: {levels} level(s), {scene.meshes[o.shape.mesh].face_count} -> "
                     f"{mesh.face_count} faces", o.source.location if o.source is not None else None)
+        rec = o.shape.source
+        if rec is not None and rec.format == "luxrender":
+            for k in sorted(set(rec.params) & {"displacementmap", "dmscale", "dmoffset", "dmsharpboundary",
+                                               "dmnormalsmooth", "dmnormalsplit"}):
+                report.warn("unsupported-parameter", f"{o.name!r}: LuxRender loopsubdiv {k!r} not applied for "
+                            f"{target} (written back to LuxRender only)")
         for other in others:
             report.warn("unsupported-feature", f"{o.name!r}: LuxCore shape modifier {other} not applied "
                         f"for {target} (only subdiv is)")

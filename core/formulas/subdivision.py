@@ -22,6 +22,9 @@ each level splits every triangle (a, b, c) into (a, m_ab, m_ca), (m_ab, b, m_bc)
   depends on the ring order, never its start. Canonical normals follow the winding
   (core.scene.Mesh), so they are returned as -Cross(S, T), normalised.
 
+LuxRender 1.x ``loopsubdiv`` (shapes/loopsubdiv.cpp) applies the same rules and limit push,
+refines uvs with the same weights, and takes Cross(T, S) as normals (along the winding, as here).
+
 LuxCore's ``subdiv`` shape (slg/shapes/subdiv.cpp, "simple" mode) refines with OpenSubdiv's
 SCHEME_LOOP (sdc/loopScheme.h): Loop's original weights beta = (5/8 - (3/8 + 1/4 cos(2 pi / n))^2) / n
 for n != 6, boundary edges sharp (VTX_BOUNDARY_EDGE_AND_CORNER), every boundary vertex of the
