@@ -201,7 +201,8 @@ def transform(node, report) -> np.ndarray:
                 axis = _vec(c, loc, default=0.0)
             m = rotation(axis, number(c.attrs.get("angle", "0"), loc, "angle"), c.version[0] < 2) @ m
         elif c.tag == "matrix":
-            v = numbers(c.attrs.get("value", ""), loc, "matrix")
+            text = c.attrs.get("value", "")
+            v = numbers(text, loc, "matrix")
             if len(v) == 16:
                 t = np.array(v).reshape(4, 4)
             elif len(v) == 9:
@@ -209,7 +210,12 @@ def transform(node, report) -> np.ndarray:
                 t[:3, :3] = np.array(v).reshape(3, 3)
             else:
                 raise ConversionError(f"<matrix> needs 16 (or 9) numbers, got {len(v)}", loc)
-            m = t @ m
+            # t @ I is t itself, bit for bit, when t is finite and holds no negative zero (a -0
+            # entry plus the +0 products of its row gives +0): the product is then skipped
+            if m is _EYE and "-0" not in text and "-." not in text and "n" not in text and "N" not in text:
+                m = t
+            else:
+                m = t @ m
         elif c.tag == "lookat":
             origin = numbers(c.attrs.get("origin", ""), loc, "origin")
             target = numbers(c.attrs.get("target", ""), loc, "target")
