@@ -350,6 +350,111 @@ CAUSES: list = [
           fix="bench/lxs_fixups.py (harness, not the writer): set emission.directlightsampling.type "
               "ENABLED on every emitting material after parsing.",
           when=all_of(output_has('AreaLightSource'), short_above(10.0))),
+    # --- helper blender-view (session 3): the Blender import rendered by Cycles ---------------------
+    Cause(("mitsuba-cbox (mitsuba3)", "mitsuba-cbox (mitsuba 0.5)", "killeroo-simple (pbrt-v3)",
+           "matpreview (mitsuba3)", "matpreview (mitsuba 0.5)"), "blender",
+          "Cycles' own noise at equal spp (above the source renderer's)",
+          "Mitsuba 3 adds each sample to every pixel its filter covers (the gaussian of radius 2 px "
+          "averages noise over neighbours, lifting its seed-to-seed floor); Cycles importance-samples "
+          "the same filter, one pixel per sample, so at the bench's 64 spp its noise alone exceeds "
+          "the floor. The brightness matches (mean x0.996-1.002).",
+          "the saved imported.blend (after the light-path fix below) rendered by Cycles at 8x the spp "
+          "(512) against the 64-spp reference: mitsuba-cbox (mitsuba3) 40.27 dB (floor 38.37; at 64 spp "
+          "35.67; Cycles' own seed-to-seed 34.37), mitsuba-cbox (0.5) 41.14 (floor 40.08; 35.62), "
+          "killeroo-simple 31.84 (floor 31.15; 30.05; Cycles seed-to-seed 30.79), matpreview (mitsuba3) "
+          "32.96 (floor 30.91; 29.54), matpreview (0.5) 27.01 (floor 25.34; 23.05). The Mitsuba cbox with "
+          "a box filter instead has a seed-to-seed floor of 32.57 dB, not 38.37.",
+          kind="renderer", when=all_of(ratio_between(0.98, 1.02), short_above(1.0))),
+    Cause("lux1 26path", "blender", "shinymetal cube: the reference (ParseLXS) renders it grey",
+          "the cube's LuxRender shinymetal is read as a conductor and Cycles shows it gold; pyluxcore's "
+          "ParseLXS renders shinymetal grey-white (the known ParseLXS defect, docs/STATUS.md Issue 5), "
+          "so the reference is not LuxRender's look.",
+          "the Cycles render and the reference compared with the cube's box (x 20-65, y 75-123 of "
+          "128x128) copied from the reference: 19.45 -> 27.12 dB aligned, the floor masked the same "
+          "way 27.96; inside the box Cycles has x0.57/0.58/0.27 (R/G/B) of the reference.",
+          kind="renderer", when=all_of(ratio_between(0.9, 1.0), short_above(3.0))),
+    Cause("luxcore alloy", "blender", "metal2 roughness: LuxCore's 0.1 shown as GGX alpha 0.1",
+          "the metal2 floor (and the metal half of the mix) renders brighter and sharper in Cycles: "
+          "the canonical alpha 0.1 (Cycles roughness 0.316) is smoother than what LuxCore renders for "
+          "`uroughness` 0.1 (not the default n/k: ruled out below).",
+          "the saved imported.blend with every Metallic BSDF at roughness 0.562 (alpha 0.316, the "
+          "square root of LuxCore's 0.1) instead of 0.316: 25.47 -> 27.53 dB aligned, mean x1.081 -> "
+          "x1.036; roughness 0.1: 23.05 (floor 36.41). The rest (the matte/metal mix half, 1.4-2.3x "
+          "as bright in its lower blocks) is not measured.",
+          fix="LuxCore reader / conductor mapping: measure LuxCore's metal2 microfacet against "
+              "Mitsuba's GGX and store the alpha it renders (importers/luxcore/materials.py).",
+          partial=True, when=ratio_between(1.03, 1.12)),
+    # mitsuba-writer helper (session 3): measured on the written files (bench --width 64/128,
+    # /tmp/cmp-style copies with one thing changed, rendered by bench/render.py against reference.npy)
+    Cause("*", "mitsuba-3", "sky frame: sunsky without to_world (its zenith is local +Z)",
+          "Mitsuba 3.9.1's sunsky has its zenith on its local +Z (not the scene's +Y): a sunsky written "
+          "with a Y-up sun_direction and no to_world has a zenith sun on its horizon, and the sky renders "
+          "black (the earlier reading \"black with the sun at the zenith\" was this frame).",
+          "a white rectangle facing +Y under sunsky sun_direction (0, 1, 0): irradiance 0 without "
+          "to_world, the zenith sky's (0.20, 0.30, 0.47) with to_world = rotate x -90 (tests/"
+          "test_mitsuba_sky_textures.py); luxcore twosided -> Mitsuba 3 mean x0.35 -> x0.65 with the "
+          "to_world alone (64x48, 32 spp).",
+          fix="exporters/mitsuba/lights.py world(): to_world = object_from_blender(world matrix) (done).",
+          when=all_of(output_has('type="sunsky"'), output_lacks('name="to_world"'))),
+    Cause(("lux1 fullcornell", "luxcore twosided", "luxcore sky*"), "mitsuba-3",
+          "sky and sun in LuxCore units written unscaled (x~1e-5)",
+          "LuxCore's sky2 and sun are in LuxCore's units (a gain-1 sun gives ~1e5 on a white plane); "
+          "Mitsuba 3's sunsky at scale 1 gives ~1-2 (sun) and ~0.1-0.9 (sky).",
+          "lux1 fullcornell at 64 px, 32 spp: 7.46 -> 15.67 dB with sun_scale/sky_scale from "
+          "formulas.sky.mitsuba3_sunsky_scales_for_luxcore (then 14.25 once the images were written "
+          "instead of 0.5 and LuxCore sky2's irradiance was measured directly: a white plane under "
+          "LuxCore sky2 alone is 3.4x what the Preetham-based LUXCORE_SKY2_TO_PREETHAM predicts).",
+          fix="exporters/mitsuba/lights.py _lux_sunsky_units (done).",
+          when=all_of(output_has('type="sunsky"'), output_lacks('name="sky_scale"'))),
+    Cause("luxcore twosided", "mitsuba-[03]*", "sky below the horizon: black in Mitsuba's sunsky",
+          "LuxCore's sky2 renders a bright ground below the horizon; Mitsuba's sunsky is black there. "
+          "The camera sees that ground behind the checker plane (18% of the pixels) and the glossy "
+          "face of the two-sided quad reflects it.",
+          "the Mitsuba 3 render (64x48, 32 spp) with its black background pixels given the reference's "
+          "values: 7.18 -> 11.96 dB (the other pixels alone 11.1; noise floor there 24.7). The 0.6 "
+          "file (valid 0.6: a Y-up sky) is read by Mitsuba 3's upgrade as a Z-up sky: with the 3 "
+          "file's to_world and sky_scale added it renders as the Mitsuba 3 file (6.46 -> 7.18 dB).",
+          kind="renderer", partial=True, when=all_of(output_has('type="sunsky"'), short_above(8.0))),
+    Cause("luxcore alloy", "mitsuba-[03]*", "environment gamma: now baked (linear EXR copy)",
+          "LuxCore's infinite light reads its EXR with gamma 2.2; the Mitsuba writer now writes "
+          "textures/<name>_gamma2.2_linear.exr = x^2.2 (formulas.envmap.apply_image_gamma) for both "
+          "versions, so neither needs a gamma parameter (the 0.6 file loads through Mitsuba 3's upgrade).",
+          "64x85, 32 spp: Mitsuba 3 15.6 -> 22.75 dB (24.95 aligned; floor 32.4), mean x1.79 -> x1.06; "
+          "0.6: render failed -> 22.75.",
+          fix="exporters/mitsuba/lights.py _gamma_baked (done).",
+          when=all_of(output_has('type="envmap"'), output_lacks('_linear.exr'))),
+    Cause("lux1 26path", "mitsuba-*", "LuxRender shinymetal read as one conductor (Kr as its tint)",
+          "the LuxRender reader reads shinymetal (a Blinn glossy lobe with Fresnel from Ks plus a "
+          "mirror lobe from Kr, materials/shinymetal.cpp) as one rough conductor with eta/k from Ks and "
+          "specular_reflectance Kr: 0.6 x 0.4 where LuxRender reflects about Ks + Kr.",
+          "the written Mitsuba 3 file (128 px, 64 spp) with material_4 as a blendbsdf (weight 0.4) of a "
+          "GGX roughconductor `none` x (1, 1, 0) at alpha 0.34 and a conductor `none` x (1, 1, 0) (the "
+          "two lobes as bench/lxs_fixups.py renders the source): 22.25 -> 24.54 dB aligned (floor "
+          "24.80), mean x0.966 -> x1.007.",
+          fix="importers/luxrender/materials.py shinymetal: a canonical mix of the two lobes (as "
+              "lxs_fixups 13), for every target.",
+          when=warned("shinymetal 'material_4' read as conductor")),
+    Cause("luxcore simple-mat", "mitsuba-3", "image alpha channel read as RGB (mix amount)",
+          "mixmat's amount is `imagemap_alpha` (LuxCore imagemap `channel = alpha`): the Mitsuba "
+          "writer writes the bitmap without the channel, so Mitsuba weighs the blend by the image's "
+          "RGB (nearly white, mean 249/255) instead of its alpha.",
+          "the written file with imagemap_alpha pointing at an EXR of rgba.png's alpha: 18.49 -> "
+          "18.97 dB aligned (64x48, 32 spp; floor 21.35). Not the cause: the pixel filter (box 17.73, "
+          "gaussian stddev 0.3 18.14, tent 18.33, as written 18.49); path depth 5 instead of 7 "
+          "(LuxCore's diffuse cap 4): 18.94.",
+          fix="exporters/mitsuba/textures.py image: a texture with canonical `channel` written as a "
+              "single-channel copy of the image (needs a PNG reader in core).",
+          partial=True, when=output_has('id="imagemap_alpha"')),
+    Cause("luxcore bump-proc", "mitsuba-*", "baked bump weaker than LuxCore's (fine fbm octaves)",
+          "the fbm bump baked at 512 px (exporters/bake.py) darkens the surfaces less than LuxCore's "
+          "own fbm bump: the texels lose the octaves finer than 1/512 of the uv square, which carry "
+          "most of the gradient.",
+          "the written Mitsuba 3 file (128x96, 64 spp): mean x1.14 of the reference, 31.37 dB aligned "
+          "(floor 34.93); both bumpmaps at scale 1.3: x0.96, 31.75 dB; 1.6: x0.82, 29.70; the white "
+          "floor's bump off: x1.82, 22.77 (the red object's off: 29.80).",
+          fix="exporters/bake.py: a higher default resolution for bump heights, or a "
+              "gradient-preserving (box-filtered derivative) bake; see the bake_resolution knob.",
+          partial=True, when=all_of(warned("baked at 512 px"), ratio_between(1.05, 1.3))),
 ]
 
 
@@ -393,4 +498,28 @@ RULED_OUT: list = [
              "the killeroo's loopsubdiv: the export carries pbrt's refined mesh (formulas.subdivision; "
              "its points render bit-identically to rs_pbrt's own loopsubdiv, tests/test_subdivision_render.py), "
              "26.73 -> 27.69 dB aligned at 128 px; the rest of the gap is elsewhere"),
+    # --- helper blender-view (session 3) ----------------------------------------------------------
+    RuledOut("luxcore alloy", "blender",
+             "Cycles' light paths as LuxCore's (path.maxdepth 6 = every kind 6: 4 diffuse/glossy/"
+             "transmission bounces, no indirect clamp, no glossy blur): 25.58 -> 25.47 dB aligned; the "
+             "environment map's interpolation (Closest instead of Linear: 25.42); the sky itself (its "
+             "top rows match the reference at 38.6 dB once the LuxCore row offset is undone)"),
+    RuledOut("caustic-glass (pbrt-v3)", "blender",
+             "Cycles' glossy filter (blur_glossy 1, Cycles' default, now off as no source renderer "
+             "blurs): with it the render is x0.661 of the bdpt source (17.81 dB), without x0.551 (16.11); "
+             "against the source rendered by pbrt's path integrator the faithful render is 22.22 dB "
+             "(with the blur 20.84), Cycles' indirect clamp (10, now off) 16.11 either way"),
+    RuledOut("luxcore simple-mat", "blender",
+             "after the thin-dielectric tint fix (13.18 -> 18.25 dB aligned, floor 20.44): a one-pixel "
+             "shift of the camera (every shift of +-2 px is worse) and Cycles' indirect clamp (clamp 10: "
+             "mean x1.16, 14.14 dB before that fix)"),
+    RuledOut("luxcore twosided", "blender",
+             "the sky model, now measured and fixed in part: LuxCore's sky2 is the Hosek-Wilkie model, "
+             "shown by Cycles' Preetham sky it renders 21.71 dB aligned (mean x0.89), by Cycles' "
+             "Hosek-Wilkie sky at the measured scale 26.19 (mean x0.98; floor 29.25)"),
+    # mitsuba-writer helper (session 3)
+    RuledOut("lux1 fullcornell", "mitsuba-3",
+             "the sun: the written file with sun_scale 0 renders 14.26 dB against 14.03 as written "
+             "(64 px, 32 spp; the sun is 13% of the reference's mean); 91% of the reference's pixels "
+             "are above 1 (clipped in 8 bits)"),
 ]
