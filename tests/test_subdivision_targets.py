@@ -168,3 +168,14 @@ def test_killeroo_simple_through_blender_keeps_loopsubdiv(tmp_path):
     pipeline.convert(src, str(out), "pbrt-v3")
     text = out.read_text()
     assert text.count('Shape "loopsubdiv"') == 2 and len(re.findall(r'"integer nlevels" \[ ?1 ?\]', text)) == 2
+
+
+def test_luxcore_subdiv_shown_refined_in_blender_and_kept_for_luxcore(tmp_path, blender):
+    (tmp_path / "m.scn").write_text(LUXCORE_SCN)
+    (tmp_path / "m.cfg").write_text('scene.file = "m.scn"\nfilm.width = 32\nfilm.height = 24\n')
+    pipeline.import_file(str(tmp_path / "m.cfg"), blender.context)
+    assert [len(ob.data.polygons) for ob in blender.data.objects if ob.type == "MESH"] == [128]
+    out = tmp_path / "b" / "o.cfg"
+    pipeline.export_file(str(out), "luxcore", blender.context)
+    text = (tmp_path / "b" / "o.scn").read_text()
+    assert 'scene.shapes.sub.type = "subdiv"' in text and "scene.shapes.sub.maxlevel = 3" in text
