@@ -1,6 +1,8 @@
 """Loop subdivision (core.formulas.subdivision): counts, the refinement rules, and a
-face-by-face transliteration of pbrt-v3's loopsubdiv.cpp (reference below, Python loops
-allowed in a test) for positions, limit positions and normals."""
+slow per-face reference written here from the rules pbrt-v3 documents for its loopsubdiv
+shape (Pharr, Jakob, Humphreys, "Physically Based Rendering" 3rd ed., section 3.8: even/odd
+vertex weights, boundary rules, limit push, limit tangents), with Python loops allowed in a
+test, for positions, limit positions and normals."""
 import math
 
 import numpy as np
@@ -20,7 +22,7 @@ def _grid(g=5, z=None):
     return p, np.r_[np.c_[a, b, c], np.c_[a, c, d]]
 
 
-# --- pbrt-v3 loopsubdiv.cpp, transliterated (per vertex/face; the reference) -------------
+# --- the book's rules, per vertex and per face (the slow reference) --------------------
 
 def _pbrt_reference(P, T, levels):
     P = [np.array(p, float) for p in P]
