@@ -55,7 +55,9 @@ def sensor(obj, ctx) -> None:
             obj.passthrough = True
             s.passthrough.append(obj.record())
             return
-        cam = Camera(projection=proj, source=obj.record())
+        # (matrix and projection positional: the matrix is set below, so no identity is built for it)
+        cam = Camera(None, proj)
+        cam.source = obj.record()
         if proj == "orthographic":
             sx = float(np.linalg.norm(m[:3, 0]))
             sy = float(np.linalg.norm(m[:3, 1]))
