@@ -80,3 +80,25 @@ def test_luxcore_global_mapping_becomes_the_texture_ctm(tmp_path):
         # the texture point is M p = 20 p + 40
         p_pbrt = np.array([1.0, 3.0, -2.0, 1.0])
         assert np.allclose(np.linalg.solve(ctm, p_pbrt)[:3], 20 * np.array([1, 2, 3]) + 40)
+
+
+def test_float_mix_amount_gets_a_spectrum_twin_for_pbrt_v3(tmp_path):
+    """pbrt-v3's mix reads a spectrum "amount"; luxcore simple-mat's float alpha texture stopped
+    rs_pbrt ("Couldn't find spectrum texture ... amount"). Now a "color" twin is written and used;
+    the image channel (alpha) cannot be chosen in pbrt and is warned."""
+    from conftest import scene_path
+    src = scene_path("luxcore", "scenes", "simple-mat", "simple-mat.cfg")
+    out = tmp_path / "v3" / "s.pbrt"
+    out.parent.mkdir()
+    rep = Report()
+    pipeline.write_scene(pipeline.read_file(src, Report()), str(out), "pbrt-v3", rep)
+    text = out.read_text()
+    assert 'Texture "imagemap_alpha_rgb" "color" "imagemap"' in text
+    assert '"texture amount" [ "imagemap_alpha_rgb" ]' in text
+    assert "image channel 'alpha' not selectable" in " ".join(str(w) for w in rep.warnings)
+    img = render.render_file(str(out), "rs_pbrt", 24, 18, 2, 0)       # it renders (it stopped before)
+    assert img.shape == (18, 24, 3) and np.isfinite(img).all()
+    v4 = tmp_path / "v4" / "s.pbrt"
+    v4.parent.mkdir()
+    pipeline.write_scene(pipeline.read_file(src, Report()), str(v4), "pbrt-v4", Report())
+    assert "imagemap_alpha_rgb" not in v4.read_text()                  # v4's mix takes a float

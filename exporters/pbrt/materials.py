@@ -288,6 +288,8 @@ class MaterialWriter:
             else:
                 pl.string("namedmaterial1", kids[1])
                 pl.string("namedmaterial2", kids[0])
+                if isinstance(w, TextureRef) and w.name in getattr(self.w, "mix_twins", {}):
+                    w = TextureRef(self.w.mix_twins[w.name])     # its spectrum twin (writer.py)
                 if w != 0.5:
                     if isinstance(w, float):
                         pl.rgb("amount", (w, w, w))

@@ -51,6 +51,11 @@ def texture_statement(w, t) -> str:
             pl.float("scale", p.pop("scale"))
         if "invert" in p:
             pl.bool("invert", p.pop("invert"))
+        if p.get("channel") not in (None, "rgb", "default"):
+            # pbrt reads a float image as its luminance and a colour image as RGB: no channel choice
+            w.report.warn("approximated-texture", f"texture {t.name!r}: image channel {p['channel']!r} not "
+                                                  f"selectable in {w.version}; the image's "
+                                                  f"{'luminance' if t.value_type == 'float' else 'RGB'} is used")
     elif t.kind == "scale":
         a, b = p.pop("tex", 1.0), p.pop("scale", 1.0)
         if v4:

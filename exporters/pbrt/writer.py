@@ -32,6 +32,27 @@ from .sky import sun_light_irradiance, write_sky_world
 from .textures import texture_statement
 
 class Writer(OptionsMixin):
+    def _mix_amount_twin(self, t):
+        """pbrt-v3's mix looks its ``amount`` up as a spectrum texture (MixMaterial:
+        GetSpectrumTexture("amount")); a float texture there stops rs_pbrt ("Couldn't find spectrum
+        texture"). A float texture used as a mix weight gets a "color" twin of the same class
+        (leaves only: a twin of a texture tree would need twins all the way down)."""
+        import dataclasses
+        if self.v4 or t.value_type != "float":
+            return None
+        if not any(m.kind == "mix" and isinstance(m.params.get("weight"), TextureRef)
+                   and m.params["weight"].name == t.name for m in self.scene.materials.values()):
+            return None
+        if any(isinstance(v, TextureRef) for v in t.params.values()):
+            self.warn("approximated-texture", f"texture {t.name!r}: mix amount tree has no pbrt-v3 spectrum "
+                                              "twin; the mix renders with a missing amount")
+            return None
+        name = t.name + "_rgb"
+        while name in self.scene.textures:
+            name += "_"
+        self.mix_twins[t.name] = name
+        return dataclasses.replace(t, name=name, value_type="color")
+
     def __init__(self, scene, path, report, options):
         self.scene = scene
         self.path = os.path.abspath(path)
@@ -334,8 +355,12 @@ class Writer(OptionsMixin):
             self.world()
         for rec in passthrough.records(sc, "lights"):
             self.lines.extend(passthrough.lines(self, rec))
+        self.mix_twins = {}
         for name in order(sc.textures, lambda t: [v.name for v in t.params.values() if isinstance(v, TextureRef)]):
             self.emit(texture_statement(self, sc.textures[name]))
+            twin = self._mix_amount_twin(sc.textures[name])
+            if twin is not None:
+                self.emit(texture_statement(self, twin))
         for name in order(sc.materials, _deps):
             self.emit(self.materials.statement(sc.materials[name], sc.materials))
         for gname, g in sc.instance_groups.items():
