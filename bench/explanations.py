@@ -526,6 +526,22 @@ CAUSES: list = [
           fix="exporters/bake.py: a higher default resolution for bump heights, or a "
               "gradient-preserving (box-filtered derivative) bake; see the bake_resolution knob.",
           partial=True, when=all_of(warned("baked at 512 px"), ratio_between(1.05, 1.3))),
+    # --- helper blender-view (session 3), continued ------------------------------------------------
+    Cause(("luxcore twosided", "luxcore simple-mat"), "blender",
+          "LuxCore glossy2 ks read as a coat tint, not its Fresnel F0",
+          "LuxCore's glossy2 without `index` takes ks as the coat's Schlick reflectance at normal "
+          "incidence (0.5 here); the LuxCore reader stores ks as `specular_reflectance` of a "
+          "coated_diffuse with the default IOR 1.5 (F0 0.04), so the coat reflects an eighth as much "
+          "(the Blender view shows the coat with the canonical IOR; a coloured ks such as simple-mat's "
+          "green (0, 0.5, 0) has no single IOR).",
+          "the saved imported.blend of luxcore twosided with the Principled coat IOR 5.83 (F0 0.5 = ks) "
+          "instead of 1.5: 26.19 -> 28.21 dB aligned (floor 29.25), mean x0.980 -> x0.988; IOR 4 (F0 "
+          "0.36): 27.84. simple-mat's green ks (0, 0.5, 0) as IOR 5.83 on every channel: 18.25 -> 17.71 "
+          "(no gain: the tint matters).",
+          fix="importers/luxcore/materials.py glossy2: without `index`, int_ior from ks "
+              "((1 + sqrt(F0)) / (1 - sqrt(F0)), grey ks) and no specular_reflectance; a coloured ks needs a "
+              "tinted coat (warned).",
+          when=all_of(warned("glossy2"), short_above(1.0))),
 ]
 
 
@@ -598,4 +614,11 @@ RULED_OUT: list = [
              "the sun: the written file with sun_scale 0 renders 14.26 dB against 14.03 as written "
              "(64 px, 32 spp; the sun is 13% of the reference's mean); 91% of the reference's pixels "
              "are above 1 (clipped in 8 bits)"),
+    RuledOut("lux1 fullcornell", "blender",
+             "the sky model (Cycles' Hosek-Wilkie at LuxCore sky2's scale, as ParseLXS renders LuxRender's "
+             "sunsky, instead of the Preetham sky: mean x0.783 -> x0.938 but 20.75 -> 20.76 dB aligned) and "
+             "LuxCore's per-kind depths for the reference (diffuse/glossy 2, transmission 4: 20.61); the "
+             "image is mostly clipped white, the error sits on the small coloured plastic/substrate boxes"),
+    RuledOut("luxcore twosided", "blender",
+             "the image bump of the back face (Bump node muted: 26.19 -> 26.19 dB aligned)"),
 ]
