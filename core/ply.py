@@ -155,12 +155,14 @@ def _read_ascii(text: bytes, elements, path):
     return out
 
 
-def _colors(el: dict, srgb_float: bool, types: dict):
+def _colors(el: dict, srgb_float: bool, types: dict, int_srgb: bool = True):
     """(k, 3) linear colours of an element, or None.
 
     Integer properties are normalised by their type's maximum and sRGB-decoded (8/16-bit colours
     are display-encoded, as Mitsuba 0.x (``srgb`` default true), Blender and MeshLab read them);
-    float properties are kept as stored unless ``srgb_float`` (Mitsuba 0.x with ``srgb`` true)."""
+    float properties are kept as stored unless ``srgb_float`` (Mitsuba 0.x with ``srgb`` true).
+    ``int_srgb`` False: integers only normalised (LuxCore 2.11 reads uchar 128 as 0.502, measured
+    with a hitpointcolor matte, tests/test_lux_vertex_colors.py)."""
     from .formulas.textures import srgb_to_linear
     for names in _COLOR_NAMES:
         if all(n in el for n in names):
@@ -168,7 +170,7 @@ def _colors(el: dict, srgb_float: bool, types: dict):
             declared = np.dtype(types.get(names[0], cols[0].dtype))    # ascii bodies come as floats
             if np.issubdtype(declared, np.integer):
                 c = np.column_stack(cols).astype(np.float64) / float(np.iinfo(declared).max)
-                return srgb_to_linear(c)
+                return srgb_to_linear(c) if int_srgb else c
             c = np.column_stack(cols).astype(np.float64)
             return srgb_to_linear(c) if srgb_float else c
     return None
@@ -187,7 +189,7 @@ def _per_face_vertices(mesh: Mesh, face_colors: np.ndarray) -> Mesh:
     return mesh
 
 
-def read_ply(path: str, face_colors: bool = False, srgb_float: bool = False) -> Mesh:
+def read_ply(path: str, face_colors: bool = False, srgb_float: bool = False, int_srgb: bool = True) -> Mesh:
     """Read a PLY file into a :class:`Mesh` (v kept as stored: PLY u,v are OpenGL-style, v up).
 
     Vertex colours go to ``Mesh.colors`` (see :func:`_colors` for the encoding rule).  With
@@ -232,9 +234,9 @@ def read_ply(path: str, face_colors: bool = False, srgb_float: bool = False) -> 
         raise ConversionError(f"PLY face index out of range (0..{len(positions) - 1})", Location(path))
     mesh = Mesh(name=os.path.splitext(os.path.basename(path))[0], positions=positions,
                 indices=indices.astype(np.int64), face_sizes=face_sizes, normals=normals, uvs=uvs,
-                filename=path, colors=_colors(v, srgb_float, types.get("vertex", {})))
+                filename=path, colors=_colors(v, srgb_float, types.get("vertex", {}), int_srgb))
     if face_colors:
-        fc = _colors(f, srgb_float, types.get("face", {})) if f else None
+        fc = _colors(f, srgb_float, types.get("face", {}), int_srgb) if f else None
         if fc is None:
             raise ConversionError("PLY file has no face colours", Location(path))
         mesh = _per_face_vertices(mesh, fc)
@@ -263,8 +265,9 @@ def has_face_colors(path: str) -> bool:
     return "face" in color_types(path)
 
 
-def write_ply(path: str, mesh: Mesh, uv_names=("u", "v")) -> None:
-    """Write ``mesh`` as binary little-endian PLY (float32 attributes, int32 indices)."""
+def write_ply(path: str, mesh: Mesh, uv_names=("u", "v"), color_names=("r", "g", "b")) -> None:
+    """Write ``mesh`` as binary little-endian PLY (float32 attributes, int32 indices).
+    ``color_names``: LuxCore 2.11 reads only red/green/blue (r/g/b are ignored: measured)."""
     n = len(mesh.positions)
     fields = [("x", "<f4"), ("y", "<f4"), ("z", "<f4")]
     if mesh.normals is not None:
@@ -275,7 +278,7 @@ def write_ply(path: str, mesh: Mesh, uv_names=("u", "v")) -> None:
     if colors is not None:
         # float r, g, b: linear values as stored (Mitsuba 3 reads float colours raw; the 0.x
         # writer sets srgb false on the shape so that 0.x reads them raw too)
-        fields += [("r", "<f4"), ("g", "<f4"), ("b", "<f4")]
+        fields += [(n, "<f4") for n in color_names]
     vert = np.empty(n, dtype=np.dtype(fields))
     vert["x"], vert["y"], vert["z"] = mesh.positions.T
     if mesh.normals is not None:
@@ -283,7 +286,8 @@ def write_ply(path: str, mesh: Mesh, uv_names=("u", "v")) -> None:
     if mesh.uvs is not None:
         vert[uv_names[0]], vert[uv_names[1]] = mesh.uvs.T
     if colors is not None:
-        vert["r"], vert["g"], vert["b"] = np.asarray(colors, dtype=np.float64).T
+        for cname, c in zip(color_names, np.asarray(colors, dtype=np.float64).T):
+            vert[cname] = c
     idx = np.asarray(mesh.indices, dtype="<i4")
     sizes = np.full(len(idx) // 3, 3, dtype=np.int64) if mesh.face_sizes is None else np.asarray(mesh.face_sizes)
     header = ["ply", "format binary_little_endian 1.0", "comment written by PBR Bridge",

@@ -65,7 +65,7 @@ _TABLE = {
         "uv":           "KDAAKKK",
         "bilerp":       "KKDDDDD",
         "brick":        "DDDDKKD",
-        "vertex_color": "DDKKDDK",
+        "vertex_color": "DDKKDKK",
     },
     "shape": {
         "mesh":        "KKKKKKK",
@@ -101,7 +101,7 @@ _HOW = {
     ("texture", "brick"): {"pbrt-v3": "constant", "pbrt-v4": "constant", "mitsuba-0.6": "0.5",
                            "mitsuba-3": "0.5", "cycles": "mid grey"},
     ("texture", "vertex_color"): {"pbrt-v3": "constant", "pbrt-v4": "constant", "luxrender": "constant",
-                                  "luxcore": "constant 0.5"},
+                                  "luxcore": "hitpointcolor (PLY red/green/blue)"},
 }
 
 

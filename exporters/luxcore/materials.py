@@ -291,7 +291,7 @@ def _emission(sink, light, prefix, out_name):
 
 KIND_TO_TEX = {"image": "imagemap", "scale": "scale", "mix": "mix", "checkerboard": "checkerboard2d",
                "fbm": "fbm", "wrinkled": "wrinkled", "windy": "windy", "marble": "marble", "dots": "dots",
-               "brick": "brick", "uv": "uv"}
+               "brick": "brick", "uv": "uv", "vertex_color": "hitpointcolor"}
 
 
 def tex_type(t) -> str:

@@ -24,16 +24,17 @@ def write_mesh_file(path: str, mesh) -> None:
     src = getattr(mesh, "filename", "")
     if src and src.lower().endswith(".ply") and os.path.isfile(src):
         try:
-            orig = ply.read_ply(src)
+            orig = ply.read_ply(src, int_srgb=False)      # integer colours as LuxCore reads them
         except Exception:   # an unreadable source: write the canonical mesh instead
             orig = None
         if orig is not None and all(_same(getattr(orig, k), getattr(mesh, k))
-                                    for k in ("positions", "indices", "face_sizes", "normals", "uvs")):
+                                    for k in ("positions", "indices", "face_sizes", "normals", "uvs", "colors")):
             shutil.copyfile(src, path)
             return
     # LuxCore's PLY loader (and LuxRender's, as LuxBlend wrote it) reads uvs as "s"/"t" only:
-    # "u"/"v" are silently ignored (measured with pyluxcore 2.11.2)
-    ply.write_ply(path, mesh, uv_names=("s", "t"))
+    # "u"/"v" are silently ignored (measured with pyluxcore 2.11.2); colours only as
+    # "red"/"green"/"blue" (r/g/b ignored; floats read raw, uchar /255 raw: measured, 2.11.2)
+    ply.write_ply(path, mesh, uv_names=("s", "t"), color_names=("red", "green", "blue"))
 
 
 def reversed_winding(mesh, name: str):

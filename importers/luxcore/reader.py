@@ -280,7 +280,7 @@ def _load_ply(written, p, scene, resolver, report, name, cache):
                               "parents and the search paths)", p.location)
     if path in cache:
         return cache[path]
-    mesh = ply.read_ply(path)
+    mesh = ply.read_ply(path, int_srgb=False)    # LuxCore reads uchar colours /255, not sRGB (measured)
     mesh.name = _unique_mesh_name(scene, name)
     scene.meshes[mesh.name] = mesh
     cache[path] = mesh.name

@@ -32,6 +32,8 @@ KINDS = {
                               "brickdepth": "brick_depth", "mortarsize": "mortar_size",
                               "brickbond": "brick_bond"}),
     "uv": ("uv", "color", {}),
+    # the mesh's PLY vertex colours (red/green/blue; measured: floats raw, uchar / 255, linear)
+    "hitpointcolor": ("vertex_color", "color", {}),
     "blackbody": ("constant", "color", {}),
 }
 STRING_PARAMS = {"channel", "wrap", "filter", "brick_bond"}
