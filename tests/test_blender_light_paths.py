@@ -40,3 +40,17 @@ def test_luxcore_old_maxdepth_sets_every_kind(blender):
     pipeline.import_file(scene_path("luxcore", "scenes", "alloy", "alloy.cfg"))
     c = blender.context.scene.cycles
     assert (c.diffuse_bounces, c.glossy_bounces, c.transmission_bounces) == (4, 4, 4)
+
+
+def test_luxcore_cornell_brightness_matches_luxcore(tmp_path):
+    """All-matte cornell (total 5, diffuse cap 4): Cycles with the mapped limits has LuxCore's mean
+    (the bench at 128 px: x1.000; Cycles' defaults gave x1.068)."""
+    import os
+    import sys
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "bench"))
+    from render import render_file
+    src = scene_path("luxcore", "scenes", "cornell", "cornell.cfg")
+    lux = render_file(src, "luxcore", 32, 32, 32, seed=0, threads=1)
+    cyc = render_file(src, "cycles", 32, 32, 32, seed=0)
+    ratio = float(cyc.mean() / lux.mean())
+    assert 0.97 < ratio < 1.035, ratio
