@@ -90,38 +90,58 @@ def ply_obj_speed():
     for f in biggest("ply", 1):
         t = best(lambda: ply.read_ply(f))
         print(f"  {os.path.relpath(f, SHARED)}: {os.path.getsize(f) / 1e6:.1f} MB, {os.path.getsize(f) / 1e6 / t:.0f} MB/s")
-    for f in biggest("obj", 1):
+    for f in biggest("obj", 3):
         t = best(lambda: obj.read_obj(f))
-        print(f"  {os.path.relpath(f, SHARED)}: {os.path.getsize(f) / 1e6:.1f} MB, {os.path.getsize(f) / 1e6 / t:.0f} MB/s")
+        print(f"  {os.path.relpath(f, SHARED)}: {os.path.getsize(f) / 1e6:.2f} MB, {os.path.getsize(f) / 1e6 / t:.0f} MB/s")
+    files = sorted({os.path.realpath(f) for f in glob.glob(os.path.join(SHARED, "**", "*.obj"), recursive=True)})
+    total = sum(os.path.getsize(f) for f in files)
+    t = sum(best(lambda: obj.read_obj(f)) for f in files)
+    print(f"  all {len(files)} shared .obj files: {total / 1e6:.1f} MB, {total / 1e6 / t:.0f} MB/s "
+          f"(small ones: {1e6 * t / len(files):.0f} us a file on average)")
 
 
-def import_vs_mitsuba():
+def interleaved(ours, theirs, k):
+    """min over ``k`` runs of each, one of ours then one of theirs: both measured in the same
+    conditions (a run just after mitsuba's is slower than one after ours: caches, machine load)."""
+    a = b = float("inf")
+    for _ in range(k):
+        t = time.perf_counter()
+        ours()
+        a = min(a, time.perf_counter() - t)
+        t = time.perf_counter()
+        theirs()
+        b = min(b, time.perf_counter() - t)
+    return a, b
+
+
+def import_vs_mitsuba(k=100):
     import mitsuba as mi
     mi.set_variant("scalar_rgb")
     mi.set_log_level(mi.LogLevel.Error)
-    print("## Mitsuba import vs mi.load_file (ms, ratio; target <= 2)")
+    print(f"## Mitsuba import vs mi.load_file (ms, ratio; target <= 2; interleaved, min of {k})")
     tmp = tempfile.mkdtemp()
     for s in SCENES:
         p = os.path.join(SHARED, s)
         if not os.path.exists(p):
             continue
         d = {"integrator": "path"} if s.startswith("veach-") else {}
-        ours = best(lambda: reader.read(p, Report(), {"defaults": d}))
         note = "original" + (" -D integrator=path" if d else "")
         try:
-            theirs = best(lambda: mi.load_file(p, **d))
+            mi.load_file(p, **d)
         except Exception:
             out = os.path.join(tmp, s.replace("/", "_"), "scene.xml")
             os.makedirs(os.path.dirname(out), exist_ok=True)
             writer.write(reader.read(p, Report(), {"defaults": d}), out, Report(), {"target": "mitsuba-3"})
             try:
-                theirs = best(lambda: mi.load_file(out, **d))
+                mi.load_file(out, **d)
             except Exception as e:
                 print(f"  {s:48s} mitsuba refuses the original and its export: {str(e)[:80]}")
                 continue
-            ours = best(lambda: reader.read(out, Report(), {"defaults": d}))
-            note = "its Mitsuba 3 export (mitsuba refuses the original)"
-        print(f"  {s:48s} {ours * 1e3:7.1f} vs {theirs * 1e3:7.1f} ms  {ours / theirs:5.2f}  [{note}]")
+            p, note = out, "its Mitsuba 3 export (mitsuba refuses the original)"
+        n = k if os.path.getsize(p) < 100_000 and "matpreview" not in s and "bidir" not in s else 5
+        ours, theirs = interleaved(lambda: reader.read(p, Report(), {"defaults": d}),
+                                   lambda: mi.load_file(p, **d), n)
+        print(f"  {s:48s} {ours * 1e3:7.2f} vs {theirs * 1e3:7.2f} ms  {ours / theirs:5.2f}  [{note}, min of {n}]")
 
 
 if __name__ == "__main__":
@@ -129,3 +149,4 @@ if __name__ == "__main__":
     serialized_speed()
     ply_obj_speed()
     import_vs_mitsuba()
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")

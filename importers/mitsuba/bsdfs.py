@@ -105,6 +105,19 @@ def _as_rgb(v):
     raise ValueError("not a number or colour")
 
 
+_DEFAULT_RGB: dict = {}       # (kind, parameter) -> the canonical default as three floats, or None
+
+
+def _default_rgb(kind, k, d):
+    key = (kind, k)
+    if key not in _DEFAULT_RGB:
+        try:
+            _DEFAULT_RGB[key] = _as_rgb(d)
+        except (TypeError, ValueError):
+            _DEFAULT_RGB[key] = None
+    return _DEFAULT_RGB[key]
+
+
 def _drop_canonical_defaults(kind, params) -> None:
     """A value equal to the canonical default (which here is also Mitsuba's) sets nothing."""
     defaults = MATERIAL_PARAMS.get(kind, {})
@@ -115,8 +128,11 @@ def _drop_canonical_defaults(kind, params) -> None:
             continue
         if d is None or isinstance(d, str) or not isinstance(v, (int, float, tuple)):
             continue
+        b = _default_rgb(kind, k, d)
+        if b is None:
+            continue
         try:
-            a, b = _as_rgb(v), _as_rgb(d)
+            a = _as_rgb(v)
         except (TypeError, ValueError):
             continue
         # channel by channel (not tuple ==, which calls a NaN equal to itself)

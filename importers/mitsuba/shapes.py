@@ -11,6 +11,7 @@ radius 1), curves (``bsplinecurve``, ``linearcurve``, 0.x ``hair``),
 """
 from __future__ import annotations
 
+import math
 import os
 
 import numpy as np
@@ -115,8 +116,8 @@ def convert(obj, ctx, group: list | None = None) -> None:
                  obj.loc)
         t = t.lower()
     target = ctx.scene.objects if group is None else group
-    m = obj.value("to_world")     # (np.eye only when absent: a default argument would build it every call)
-    m = np.eye(4) if m is None else np.asarray(m, dtype=np.float64)
+    to_world = obj.value("to_world")   # (np.eye only when absent: a default argument would build it every call)
+    m = np.eye(4) if to_world is None else np.asarray(to_world, dtype=np.float64)
     if t == "shapegroup":
         name = ctx.unique_name(ctx.scene.instance_groups, obj.id or "shapegroup")
         g = InstanceGroup(name)
@@ -158,7 +159,9 @@ def convert(obj, ctx, group: list | None = None) -> None:
         if c is not None:
             tr = np.eye(4)
             tr[:3, 3] = c
-            m = m @ tr
+            # I @ tr is tr bit for bit when the centre is finite and has no -0 (see values.transform)
+            m = tr if to_world is None and all(math.isfinite(x) and (x or math.copysign(1.0, x) > 0)
+                                               for x in c) else m @ tr
         params["radius"] = float(obj.value("radius", 1.0))
     elif t in ("disk", "rectangle", "cube"):
         kind = t
