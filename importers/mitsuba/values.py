@@ -183,54 +183,59 @@ def transform(node, report) -> np.ndarray:
     """A ``<transform>`` element -> 4x4 matrix (children composed in document order)."""
     m = _EYE
     for c in node.children:
-        loc = c.loc
-        if c.tag == "translate":
-            t = np.eye(4)
-            t[:3, 3] = _vec(c, loc)
-            m = t @ m
-        elif c.tag == "scale":
-            if "value" in c.attrs:
-                s = _vec(c, loc)
-            else:
-                s = _vec(c, loc, default=1.0)
-            m = np.diag([s[0], s[1], s[2], 1.0]) @ m
-        elif c.tag == "rotate":
-            if "value" in c.attrs:
-                axis = _vec(c, loc)
-            else:
-                axis = _vec(c, loc, default=0.0)
-            m = rotation(axis, number(c.attrs.get("angle", "0"), loc, "angle"), c.version[0] < 2) @ m
-        elif c.tag == "matrix":
-            text = c.attrs.get("value", "")
-            v = numbers(text, loc, "matrix")
-            if len(v) == 16:
-                t = np.array(v).reshape(4, 4)
-            elif len(v) == 9:
+        try:        # an error is located at its step (the location made only then)
+            loc = None
+            if c.tag == "translate":
                 t = np.eye(4)
-                t[:3, :3] = np.array(v).reshape(3, 3)
-            else:
-                raise ConversionError(f"<matrix> needs 16 (or 9) numbers, got {len(v)}", loc)
-            # t @ I is t itself, bit for bit, when t is finite and holds no negative zero (a -0
-            # entry plus the +0 products of its row gives +0): the product is then skipped
-            if m is _EYE and "-0" not in text and "-." not in text and "n" not in text and "N" not in text:
-                m = t
-            else:
+                t[:3, 3] = _vec(c, loc)
                 m = t @ m
-        elif c.tag == "lookat":
-            origin = numbers(c.attrs.get("origin", ""), loc, "origin")
-            target = numbers(c.attrs.get("target", ""), loc, "target")
-            if len(origin) != 3 or len(target) != 3:
-                raise ConversionError("<lookat> needs origin and target (3 numbers each)", loc)
-            up = numbers(c.attrs.get("up", ""), loc, "up") or [0.0, 0.0, 0.0]
-            try:
-                t, degenerate = frames.look_at(origin, target, up)
-            except ValueError as e:
-                raise ConversionError(str(e), loc)
-            if degenerate and "up" in c.attrs:
-                report.warn("degenerate-frame", "lookat up is parallel to the view direction", loc)
-            m = t @ m
-        else:
-            raise ConversionError(f"unknown transform element <{c.tag}>", loc)
+            elif c.tag == "scale":
+                if "value" in c.attrs:
+                    s = _vec(c, loc)
+                else:
+                    s = _vec(c, loc, default=1.0)
+                m = np.diag([s[0], s[1], s[2], 1.0]) @ m
+            elif c.tag == "rotate":
+                if "value" in c.attrs:
+                    axis = _vec(c, loc)
+                else:
+                    axis = _vec(c, loc, default=0.0)
+                m = rotation(axis, number(c.attrs.get("angle", "0"), loc, "angle"), c.version[0] < 2) @ m
+            elif c.tag == "matrix":
+                text = c.attrs.get("value", "")
+                v = numbers(text, loc, "matrix")
+                if len(v) == 16:
+                    t = np.array(v).reshape(4, 4)
+                elif len(v) == 9:
+                    t = np.eye(4)
+                    t[:3, :3] = np.array(v).reshape(3, 3)
+                else:
+                    raise ConversionError(f"<matrix> needs 16 (or 9) numbers, got {len(v)}", loc)
+                # t @ I is t itself, bit for bit, when t is finite and holds no negative zero (a -0
+                # entry plus the +0 products of its row gives +0): the product is then skipped
+                if m is _EYE and "-0" not in text and "-." not in text and "n" not in text and "N" not in text:
+                    m = t
+                else:
+                    m = t @ m
+            elif c.tag == "lookat":
+                origin = numbers(c.attrs.get("origin", ""), loc, "origin")
+                target = numbers(c.attrs.get("target", ""), loc, "target")
+                if len(origin) != 3 or len(target) != 3:
+                    raise ConversionError("<lookat> needs origin and target (3 numbers each)", loc)
+                up = numbers(c.attrs.get("up", ""), loc, "up") or [0.0, 0.0, 0.0]
+                try:
+                    t, degenerate = frames.look_at(origin, target, up)
+                except ValueError as e:
+                    raise ConversionError(str(e), loc)
+                if degenerate and "up" in c.attrs:
+                    report.warn("degenerate-frame", "lookat up is parallel to the view direction", c.loc)
+                m = t @ m
+            else:
+                raise ConversionError(f"unknown transform element <{c.tag}>", loc)
+        except ConversionError as e:
+            if e.location is None:
+                e.location = c.loc
+            raise
     return m.copy() if m is _EYE else m
 
 
