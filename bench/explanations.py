@@ -542,6 +542,69 @@ CAUSES: list = [
               "((1 + sqrt(F0)) / (1 - sqrt(F0)), grey ks) and no specular_reflectance; a coloured ks needs a "
               "tinted coat (warned).",
           when=all_of(warned("glossy2"), short_above(1.0))),
+    # --- pbrt-v3 helper (session 3) --------------------------------------------------------------------
+    Cause("veach-mis (mitsuba3)", "pbrt-v3",
+          "Beckmann lobes and the specular_reflectance factor approximated (pbrt has neither)",
+          "pbrt-v3 metal has only Trowbridge-Reitz lobes and no factor on the Fresnel term: the "
+          "writer now maps the Beckmann alpha to the GGX alpha of the same median cone (x0.833, "
+          "formulas.roughness.beckmann_to_ggx_alpha) and folds the factor 0.3 into eta/k with the "
+          "same hemispherical albedo (formulas.fresnel.scaled_conductor_eta_k); GGX's longer tail "
+          "and the Fresnel curve's grazing rise remain. The rest is the renderers' difference.",
+          "Mitsuba 3 alone (128x72, 64 spp, floor 33.81): the source with the BSDF as written (GGX "
+          "0.833 alpha, eta 3.09/2.23/2.00, k 0, no factor) is 27.47 dB from the source (GGX alone "
+          "with the factor kept: 27.68; identity alpha 26.02; 0.70 alpha 28.58); the pbrt-v3 render "
+          "is 29.27 dB from that Mitsuba render (mean x1.06, in the clipped light) and rs_pbrt's own "
+          "seed-to-seed floor is 32.05. The conversion went 18.05 -> 25.48 dB with these fixes.",
+          partial=True,
+          fix="exporters/pbrt/materials.py (done: _roughness, _scaled_eta_k); what is left is the "
+              "lobe shape (a quantile of 0.72 fits this scene best: roughness.beckmann_to_ggx_alpha "
+              "quantile argument).",
+          when=warned("Beckmann alpha written as the Trowbridge-Reitz alpha")),
+    Cause("luxcore bump-proc", "pbrt-v3", "pbrt's fbm is band-limited to the pixel footprint",
+          "LuxCore sums all 8 octaves of the fbm at 20x the world frequency (globalmapping3d, now "
+          "written as the Texture's CTM); pbrt-v3's FBm drops the octaves finer than the ray "
+          "differentials' footprint (texture.cpp: octaves = clamp(-1 - log2(len2)/2, 0, max)), so at "
+          "bench sizes the bump is filtered flat and the floor keeps its unbumped brightness.",
+          "the pbrt-v3 file with the 3-D mapping written (TransformBegin ... Texture) renders the same "
+          "22.07 dB aligned (mean x1.88; 96x72, 32 spp, floor 31.32) as without it, and so does the "
+          "scale 0.05 -> 5 (x100); on a 4-unit plane at 64 px the same fbm gives pixel std 0.047 at "
+          "texture scale 1 and 0.003 at LuxCore's x20. LuxCore with the bump removed is 1.92x as bright "
+          "(see the Mitsuba row): pbrt-v3 renders that image.",
+          kind="renderer", partial=True,     # against the no-bump source pbrt-v3 is 29.8 dB, the others 35-38
+          when=all_of(ratio_between(1.6, 2.3), output_has("TransformBegin"))),
+    Cause("luxcore cornell", "pbrt-v3", "path depth: LuxCore's depth counts one more than pbrt's",
+          "the scene's path.pathdepth.total 5 is read as pbrt's 5 bounces (formulas.pathdepth: "
+          "\"LuxCore counts like pbrt\") and LuxCore's diffuse cap 4 is not applied; the rs_pbrt "
+          "renders say LuxCore's total 5 with diffuse 4 is pbrt's maxdepth 3 (and the Mitsuba row's "
+          "diffuse/glossy 5 measurement, x1.04, is pbrt's maxdepth 4): LuxCore counts path vertices "
+          "after the camera, like Mitsuba's max_depth, not bounces.",
+          "the pbrt-v3 file (no maxdepth: pbrt's 5) with `\"integer maxdepth\"` 2 / 3 / 4 / 5 / 8 (rs_pbrt "
+          "96x72, 128 spp, against LuxCore at 32 spp, floor 26.15): 25.16 / 27.52 / 26.24 / 24.98 / "
+          "23.13 dB aligned, mean red x0.89 / x1.000 / x1.07 / x1.12 / x1.19.",
+          fix="core/formulas/pathdepth.py and importers/luxcore/reader.py: LuxCore path.pathdepth.total "
+              "N is canonical max_depth N (not N + 1), and a diffuse cap below the total lowers what "
+              "other targets get (pbrt maxdepth = min(total, diffuse) - 1 for a diffuse scene).",
+          when=all_of(ratio_between(1.03, 1.25), output_lacks("maxdepth"))),
+    Cause("lux1 fullcornell", "pbrt-v3", "sky image: rs_pbrt renders the PFM sky as radiance 1",
+          "the sunsky's sky is written as an infinite light with a Preetham PFM (mean radiance "
+          "724/1161/1913), which rs_pbrt 0.9.12 renders as a constant 1 (see the environment-map "
+          "row); almost all the light inside this box is sky light.",
+          "the pbrt-v3 file with `\"rgb L\"` the PFM's solid-angle mean instead of the mapname: 8.94 -> "
+          "15.11 dB aligned (96x96, 16 spp, floor 21.07), mean x0.14 -> x0.37; without the sky light "
+          "x0.25/0.10/0.08, without the sun x0.004. The image is mostly clipped white.",
+          kind="renderer", partial=True,
+          when=all_of(output_matches(r'"string mapname" \[ "[^"]*\.pfm" \]', "a PFM mapname"),
+                      ratio_between(0.03, 0.2))),
+    Cause(("cornell-box (mitsuba3)", "mitsuba-cbox (mitsuba 0.5)"), "pbrt-v3",
+          "rs_pbrt's own noise is above the source's noise floor",
+          "the converted render matches the source's brightness (mean x0.999 / x0.998) and its error "
+          "is rs_pbrt's sampling noise: rs_pbrt's seed-to-seed PSNR is below Mitsuba's (its path "
+          "integrator's variance with this sampler), so the pair cannot reach the Mitsuba floor.",
+          "cornell-box 128 px 64 spp: rs_pbrt seed 0 against seed 1 of the written file 34.97 dB "
+          "(Mitsuba's floor 36.39); the seed 0 render is 36.57 dB from the source, seed 1 34.21. "
+          "mitsuba-cbox (mitsuba 0.5) 64 px 32 spp: rs_pbrt floor 34.55 (Mitsuba ldsampler 39.78), "
+          "seeds 37.36 / 35.28 from the source.",
+          kind="renderer", when=all_of(ratio_between(0.98, 1.02), short_above(1.0))),
 ]
 
 
@@ -621,4 +684,18 @@ RULED_OUT: list = [
              "image is mostly clipped white, the error sits on the small coloured plastic/substrate boxes"),
     RuledOut("luxcore twosided", "blender",
              "the image bump of the back face (Bump node muted: 26.19 -> 26.19 dB aligned)"),
+    # pbrt-v3 helper (session 3)
+    RuledOut("luxcore simple-mat", "pbrt-v3",
+             "the alpha-masked mix (now written with a spectrum twin of the amount, so rs_pbrt renders: "
+             "13.89 dB aligned at 96x72, 32 spp, floor 21.22): the written file with the mix replaced by "
+             "its image-textured matte renders the same 14.02 dB; pbrt cannot select the alpha channel "
+             "(warned) but that is not this row's error"),
+    RuledOut("mitsuba-cbox (mitsuba3)", "pbrt-v3",
+             "after the fix of the reflectance spectra (pbrt-v3's RGB build read them without white "
+             "balance: 27.1 -> 34.5 dB at 64 px, 32 spp, floor 35.1; 35.0 with only the Kd spectra as D65 "
+             "RGB), the emission spectrum: written as RGB too it renders the same 35.00 dB"),
+    RuledOut("veach-mis (mitsuba3)", "pbrt-v3",
+             "the rule folding specular_reflectance (Mitsuba 3 alone, 128x72, 64 spp, GGX 0.833 alpha in "
+             "all: the factor kept 27.67 dB, albedo kept (now) 27.47, unconstrained L2 fit 26.97, R0 kept "
+             "26.63): the fold costs 0.2 dB"),
 ]
