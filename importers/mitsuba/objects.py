@@ -12,7 +12,7 @@ import os
 from ...core.report import ConversionError
 from ...core.scene import Param, SourceRecord
 from . import values
-from .xmltree import OBJECT_TAGS, PROPERTY_TAGS, Node, format_name
+from .xmltree import ATTRS, CHILDREN, OBJECT_TAGS, PROPERTY_TAGS, SOURCE, TAG, format_name, loc_of
 
 
 class Obj:
@@ -120,11 +120,12 @@ class Built:
         self.all: list = []          # every object built
 
 
-def build(node: Node, resolver, report, built: Built) -> Obj:
+def build(node: tuple, resolver, report, built: Built) -> Obj:
     """A resolved object node -> :class:`Obj` (refs collected, resolved by :func:`resolve_refs`)."""
-    base_dir = node.base_dir
-    a = node.attrs
-    obj = Obj(node.tag, a.get("type", ""), a.get("id", ""), a.get("name", ""), node.loc, node.version, base_dir)
+    src = node[SOURCE]
+    base_dir = src.base_dir
+    a = node[ATTRS]
+    obj = Obj(node[TAG], a.get("type", ""), a.get("id", ""), a.get("name", ""), loc_of(node), src.version, base_dir)
     obj.resolver = resolver
     built.all.append(obj)
     if obj.tag == "shape" and obj.type == "serialized":
@@ -134,27 +135,27 @@ def build(node: Node, resolver, report, built: Built) -> Obj:
         return resolver.find(fn, base_dir)
 
     props, nested = obj.props, obj.nested
-    for c in node.children:
-        tag, attrs = c.tag, c.attrs
+    for c in node[CHILDREN]:
+        tag, attrs = c[TAG], c[ATTRS]
         # a <spectrum> with a plugin type (other than blackbody) is an object, not a property
         if tag in PROPERTY_TAGS and not (tag == "spectrum" and attrs.get("type")
                                          and attrs.get("type") != "blackbody"):
             name = attrs.get("name")
             if name is None:
-                raise ConversionError(f"<{tag}> property without a name", c.loc)
+                raise ConversionError(f"<{tag}> property without a name", loc_of(c))
             props[name] = values.parse_property(c, find, report)
         elif tag == "ref":
             if "id" not in attrs:
-                raise ConversionError("<ref> without id", c.loc)
+                raise ConversionError("<ref> without id", loc_of(c))
             if not obj.refs:
                 built.with_refs.append(obj)
                 obj.refs = []
-            obj.refs.append((attrs.get("name", ""), attrs.get("id"), c.loc))
+            obj.refs.append((attrs.get("name", ""), attrs.get("id"), loc_of(c)))
             nested.append((attrs.get("name", ""), None))
         elif tag in OBJECT_TAGS or tag == "spectrum":
             nested.append((attrs.get("name", ""), build(c, resolver, report, built)))
         else:
-            raise ConversionError(f"unknown element <{tag}> inside <{node.tag}>", c.loc)
+            raise ConversionError(f"unknown element <{tag}> inside <{node[TAG]}>", loc_of(c))
     if obj.id:
         built.ids[obj.id] = obj
     return obj

@@ -22,7 +22,7 @@ import os
 from ...core.report import ConversionError
 from ...core.scene import Scene
 from . import bsdfs, emitters, media, objects, sensors, shapes, textures
-from .xmltree import OBJECT_TAGS, Resolver, format_name
+from .xmltree import CHILDREN, OBJECT_TAGS, SOURCE, TAG, Resolver, format_name, loc_of
 
 
 class Context:
@@ -76,12 +76,12 @@ def _read(path: str, report, options: dict | None) -> Scene:
         root = resolver.load(path)
         built = objects.Built()
         top = []
-        for node in root.children:
-            if node.tag not in OBJECT_TAGS and node.tag != "spectrum":
-                raise ConversionError(f"unexpected element <{node.tag}> at scene level", node.loc)
+        for node in root[CHILDREN]:
+            if node[TAG] not in OBJECT_TAGS and node[TAG] != "spectrum":
+                raise ConversionError(f"unexpected element <{node[TAG]}> at scene level", loc_of(node))
             top.append(objects.build(node, resolver, report, built))
         objects.resolve_refs(built, resolver.aliases, report if resolver.skip_missing else None)
-        fmt = format_name(root.version)
+        fmt = format_name(root[SOURCE].version)
         scene = Scene(os.path.abspath(path), fmt)          # source_path, source_format
         report.source_format = fmt
         report.source_path = path

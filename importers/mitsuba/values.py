@@ -19,6 +19,7 @@ import numpy as np
 from ...core.formulas import frames
 from ...core.report import ConversionError
 from ...core.scene import Blackbody, Location, Param, Spectrum
+from .xmltree import ATTRS, CHILDREN, SOURCE, TAG, loc_of
 
 _SEP = re.compile(r"[,\s]+")
 
@@ -106,9 +107,9 @@ def read_spd(path: str, loc: Location) -> Spectrum:
 
 def spectrum(node, loc: Location, find):
     """A ``<spectrum>`` property: float (constant), Spectrum (tabulated/file) or Blackbody."""
-    a = node.attrs
-    if a.get("type") == "blackbody" or node.tag == "blackbody":
-        sub = {c.get("name"): c.get("value") for c in node.children}
+    a = node[ATTRS]
+    if a.get("type") == "blackbody" or node[TAG] == "blackbody":
+        sub = {c[ATTRS].get("name"): c[ATTRS].get("value") for c in node[CHILDREN]}
         temp = a.get("temperature", sub.get("temperature"))
         if temp is None:
             raise ConversionError("blackbody needs a temperature", loc)
@@ -117,12 +118,12 @@ def spectrum(node, loc: Location, find):
     if "filename" in a:
         return read_spd(find(a["filename"]), loc)
     text = a.get("value", "")
-    if node.children and not text:
-        sub = {c.get("name"): c for c in node.children}
+    if node[CHILDREN] and not text:
+        sub = {c[ATTRS].get("name"): c for c in node[CHILDREN]}
         if "value" in sub:
-            text = sub["value"].get("value", "")
+            text = sub["value"][ATTRS].get("value", "")
         elif "filename" in sub:
-            return read_spd(find(sub["filename"].get("value", "")), loc)
+            return read_spd(find(sub["filename"][ATTRS].get("value", "")), loc)
     if ":" in text:
         try:    # each pair split once (str.split: the same separators as _SEP, and faster)
             pairs = [p.split(":") for p in text.replace(",", " ").split()]
@@ -141,14 +142,15 @@ def spectrum(node, loc: Location, find):
 
 def _vec(node, loc, default=0.0, keys="xyz") -> list:
     """Three floats (a plain list: numpy costs more than it saves on three numbers)."""
-    if "value" in node.attrs:
-        v = numbers(node.attrs["value"], loc, node.tag)
+    a = node[ATTRS]
+    if "value" in a:
+        v = numbers(a["value"], loc, node[TAG])
         if len(v) == 1:
             v = v * 3
         if len(v) != 3:
-            raise ConversionError(f"<{node.tag}> value needs 1 or 3 numbers", loc)
+            raise ConversionError(f"<{node[TAG]}> value needs 1 or 3 numbers", loc)
         return v
-    return [number(node.attrs[k], loc, k) if k in node.attrs else default for k in keys]
+    return [number(a[k], loc, k) if k in a else default for k in keys]
 
 
 def point(node, loc) -> tuple:
@@ -182,27 +184,28 @@ _EYE.flags.writeable = False
 def transform(node, report) -> np.ndarray:
     """A ``<transform>`` element -> 4x4 matrix (children composed in document order)."""
     m = _EYE
-    for c in node.children:
+    for c in node[CHILDREN]:
         try:        # an error is located at its step (the location made only then)
             loc = None
-            if c.tag == "translate":
+            tag, attrs = c[TAG], c[ATTRS]
+            if tag == "translate":
                 t = np.eye(4)
                 t[:3, 3] = _vec(c, loc)
                 m = t @ m
-            elif c.tag == "scale":
-                if "value" in c.attrs:
+            elif tag == "scale":
+                if "value" in attrs:
                     s = _vec(c, loc)
                 else:
                     s = _vec(c, loc, default=1.0)
                 m = np.diag([s[0], s[1], s[2], 1.0]) @ m
-            elif c.tag == "rotate":
-                if "value" in c.attrs:
+            elif tag == "rotate":
+                if "value" in attrs:
                     axis = _vec(c, loc)
                 else:
                     axis = _vec(c, loc, default=0.0)
-                m = rotation(axis, number(c.attrs.get("angle", "0"), loc, "angle"), c.version[0] < 2) @ m
-            elif c.tag == "matrix":
-                text = c.attrs.get("value", "")
+                m = rotation(axis, number(attrs.get("angle", "0"), loc, "angle"), c[SOURCE].version[0] < 2) @ m
+            elif tag == "matrix":
+                text = attrs.get("value", "")
                 v = numbers(text, loc, "matrix")
                 if len(v) == 16:
                     t = np.array(v).reshape(4, 4)
@@ -217,24 +220,24 @@ def transform(node, report) -> np.ndarray:
                     m = t
                 else:
                     m = t @ m
-            elif c.tag == "lookat":
-                origin = numbers(c.attrs.get("origin", ""), loc, "origin")
-                target = numbers(c.attrs.get("target", ""), loc, "target")
+            elif tag == "lookat":
+                origin = numbers(attrs.get("origin", ""), loc, "origin")
+                target = numbers(attrs.get("target", ""), loc, "target")
                 if len(origin) != 3 or len(target) != 3:
                     raise ConversionError("<lookat> needs origin and target (3 numbers each)", loc)
-                up = numbers(c.attrs.get("up", ""), loc, "up") or [0.0, 0.0, 0.0]
+                up = numbers(attrs.get("up", ""), loc, "up") or [0.0, 0.0, 0.0]
                 try:
                     t, degenerate = frames.look_at(origin, target, up)
                 except ValueError as e:
                     raise ConversionError(str(e), loc)
-                if degenerate and "up" in c.attrs:
-                    report.warn("degenerate-frame", "lookat up is parallel to the view direction", c.loc)
+                if degenerate and "up" in attrs:
+                    report.warn("degenerate-frame", "lookat up is parallel to the view direction", loc_of(c))
                 m = t @ m
             else:
-                raise ConversionError(f"unknown transform element <{c.tag}>", loc)
+                raise ConversionError(f"unknown transform element <{tag}>", loc)
         except ConversionError as e:
             if e.location is None:
-                e.location = c.loc
+                e.location = loc_of(c)
             raise
     return m.copy() if m is _EYE else m
 
@@ -246,12 +249,12 @@ def parse_property(node, find, report) -> Param:
         return _property(node, find, report)
     except ConversionError as e:
         if e.location is None:
-            e.location = node.loc
+            e.location = loc_of(node)
         raise
 
 
 def _property(node, find, report) -> Param:
-    tag, a, loc = node.tag, node.attrs, None
+    tag, a, loc = node[TAG], node[ATTRS], None
     if tag == "transform":
         return Param("transform", transform(node, report))
     if tag in ("point", "vector"):

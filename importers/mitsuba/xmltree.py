@@ -57,29 +57,22 @@ def format_name(version: tuple) -> str:
     return f"mitsuba-0.{min(version[1], 6)}"
 
 
-class Node:
-    """One resolved element.  Its :class:`Location` is made on first use (objects keep theirs in
-    their source record; a property's is needed only for an error): most elements never ask."""
-    __slots__ = ("tag", "attrs", "path", "line", "column", "children", "version", "base_dir", "_loc")
+class Source:
+    """What the elements of one parsed file share."""
+    __slots__ = ("path", "version", "base_dir")
 
-    def __init__(self, tag, attrs, path, line, column, children, version=(3, 0, 0), base_dir=""):
-        self.tag, self.attrs, self.path, self.line, self.column = tag, attrs, path, line, column
-        self.children, self.version, self.base_dir = children, version, base_dir
-        self._loc = None
-        # base_dir: the folder of the file the element came from
+    def __init__(self, path: str, version: tuple = (3, 0, 0)):
+        self.path, self.version, self.base_dir = path, version, os.path.dirname(path)
 
-    @property
-    def loc(self) -> Location:
-        loc = self._loc
-        if loc is None:
-            loc = self._loc = Location(self.path, self.line, self.column)
-        return loc
 
-    def get(self, key, default=None):
-        return self.attrs.get(key, default)
+#: A resolved element is a plain tuple ``(tag, attrs, source, line, column, children)``: made by
+#: the thousand while expat reads, a tuple costs a sixth of a class instance.  Its Location is
+#: made on use (:func:`loc_of`): objects keep theirs, a property needs one only for an error.
+TAG, ATTRS, SOURCE, LINE, COLUMN, CHILDREN = range(6)
 
-    def __repr__(self):
-        return f"<{self.tag} {self.attrs} @{self.loc}>"
+
+def loc_of(node) -> Location:
+    return Location(node[SOURCE].path, node[LINE], node[COLUMN])
 
 
 def _read(path: str) -> bytes:
@@ -138,7 +131,7 @@ class Resolver:
                 return os.path.normpath(p)
         return os.path.normpath(os.path.join(base_dir, f))
 
-    def load(self, path: str) -> Node:
+    def load(self, path: str) -> tuple:
         """The scene file as one tree, resolved while expat reads it (one pass, no second walk
         over a raw tree): defaults, ``$name``, ``<path>``, ``<alias>`` and includes are applied
         in document order, as the resolution of a whole raw tree did."""
@@ -149,13 +142,14 @@ class Resolver:
         self.stack.pop()
         return root
 
-    def _stream(self, path: str, into: Node | None) -> Node | None:
+    def _stream(self, path: str, into: tuple | None) -> tuple | None:
         """Parse ``path``; the main file (``into`` None) gives its resolved ``<scene>`` node, an
         included one puts its elements into ``into`` (the including element's parent)."""
         data = _read(path)
         parser = xml.parsers.expat.ParserCreate()
-        base_dir = os.path.dirname(path)
-        stack: list = []           # open elements: a kept Node, or None for a dropped subtree
+        src = Source(path)
+        base_dir = src.base_dir
+        stack: list = []           # open elements: a kept node, or None for a dropped subtree
         push, pop = stack.append, stack.pop
         out: list = []
         version = (3, 0, 0)
@@ -174,12 +168,12 @@ class Resolver:
                     if not version:
                         raise ConversionError("the <scene> has no valid version attribute", loc)
                     self.search_paths.append(base_dir)
-                    node = Node("scene", dict(attrs), path, line, column, [], version)
-                    node._loc = loc
+                    src.version = version
+                    node = ("scene", dict(attrs), src, line, column, [])
                     out.append(node)
                     push(node)
                     return
-                version = version or (3, 0, 0)
+                src.version = version = version or (3, 0, 0)
                 if tag == "scene":
                     push(into)      # its children go where the <include> stood
                     return
@@ -214,8 +208,8 @@ class Resolver:
                 tag = "lookat"
             if version[0] < 2 and "name" in attrs:
                 attrs["name"] = snake_case(attrs["name"])
-            node = Node(tag, attrs, path, line, column, [], version, base_dir)
-            parent.children.append(node)
+            node = (tag, attrs, src, line, column, [])
+            parent[5].append(node)
             push(node)
 
         def end(tag):
@@ -259,14 +253,14 @@ class Resolver:
         """Leave out the element using an undefined ``$name``, or the property it is part of
         (a ``<rotate>`` of a ``<transform>``, a ``<float>`` of a ``<spectrum>``)."""
         j = len(stack)
-        while j > 1 and stack[j - 1] is not None and stack[j - 1].tag in PROPERTY_TAGS:
+        while j > 1 and stack[j - 1] is not None and stack[j - 1][TAG] in PROPERTY_TAGS:
             j -= 1
         if j < len(stack):
             dropped = stack[j]
-            stack[j - 1].children.pop()         # the open property is its parent's last child
+            stack[j - 1][CHILDREN].pop()        # the open property is its parent's last child
             for i in range(j, len(stack)):
                 stack[i] = None
-            tag, attrs = dropped.tag, dropped.attrs
+            tag, attrs = dropped[TAG], dropped[ATTRS]
         what = f"<{tag} name={attrs['name']!r}>" if "name" in attrs else \
             f"<{tag} type={attrs.get('type', '')!r}>"
         verb = "dropped" if tag in OBJECT_TAGS else "left unset"
@@ -274,7 +268,7 @@ class Resolver:
                          f"{what} {verb} (skip_missing; the file looks like a fragment meant to be "
                          "included by a scene that defines it)", loc)
 
-    def _include(self, attrs: dict, loc: Location, base_dir: str, parent: Node) -> None:
+    def _include(self, attrs: dict, loc: Location, base_dir: str, parent: tuple) -> None:
         fn = attrs.get("filename")
         if not fn:
             raise ConversionError("<include> without filename", loc)
