@@ -527,7 +527,7 @@ CAUSES: list = [
               "gradient-preserving (box-filtered derivative) bake; see the bake_resolution knob.",
           partial=True, when=all_of(warned("baked at 512 px"), ratio_between(1.05, 1.3))),
     # --- helper blender-view (session 3), continued ------------------------------------------------
-    Cause(("luxcore twosided", "luxcore simple-mat"), "blender",
+    Cause("luxcore twosided", "blender",
           "LuxCore glossy2 ks read as a coat tint, not its Fresnel F0",
           "LuxCore's glossy2 without `index` takes ks as the coat's Schlick reflectance at normal "
           "incidence (0.5 here); the LuxCore reader stores ks as `specular_reflectance` of a "
@@ -541,7 +541,7 @@ CAUSES: list = [
           fix="importers/luxcore/materials.py glossy2: without `index`, int_ior from ks "
               "((1 + sqrt(F0)) / (1 - sqrt(F0)), grey ks) and no specular_reflectance; a coloured ks needs a "
               "tinted coat (warned).",
-          when=all_of(warned("glossy2"), short_above(1.0))),
+          partial=True, when=all_of(warned("glossy2"), short_above(1.0))),
     # --- pbrt-v3 helper (session 3) --------------------------------------------------------------------
     Cause("veach-mis (mitsuba3)", "pbrt-v3",
           "Beckmann lobes and the specular_reflectance factor approximated (pbrt has neither)",
