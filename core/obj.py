@@ -102,6 +102,27 @@ class _Lines:
         return out.tobytes(), count
 
 
+#: below this size, lines are gathered by a regular expression per kind (a few C scans) rather
+#: than by numpy, whose fixed cost per call dominates for the tiny OBJ files scenes often hold
+_TINY = 512
+_RUNS = {k: re.compile(rb"(?:^" + k.encode() + rb"[ \t][^\n]*\n)+", re.M) for k in _KINDS}
+
+
+class _TinyLines:
+    """:class:`_Lines` for a tiny file: the same texts, each a join of the runs of its lines."""
+
+    def __init__(self, data: bytes):
+        self.data = data + b"\n"
+        self.indented = re.search(rb"^[ \t]", data, re.M) is not None
+
+    def text(self, kind: str) -> tuple:
+        runs = _RUNS[kind].findall(self.data)
+        if not runs:
+            return b"", 0
+        lines = b"".join(runs)                  # every line of it starts with the tag: blanked
+        return (b"\n" + lines).replace(b"\n" + kind.encode(), b"\n" + b" " * len(kind))[1:], lines.count(b"\n")
+
+
 def _floats(text: bytes, count: int, width: int, path: str, what: str) -> np.ndarray:
     if count == 0:
         return np.zeros((0, width))
@@ -155,9 +176,10 @@ def read_obj(path: str, name: str = "") -> Mesh:
         raise ConversionError(f"cannot read OBJ file: {e.strerror}", Location(path))
     if b"\\" in data and (b"\\\n" in data or b"\\\r\n" in data):     # (one byte searched first: memchr)
         data = data.replace(b"\\\r\n", b" ").replace(b"\\\n", b" ")
-    lines = _Lines(data)
+    kind = _TinyLines if len(data) < _TINY else _Lines
+    lines = kind(data)
     if lines.indented:
-        lines = _Lines(re.sub(rb"^[ \t]+", b"", data, flags=re.M))       # indented statements
+        lines = kind(re.sub(rb"^[ \t]+", b"", data, flags=re.M))       # indented statements
     try:
         v = _floats(*lines.text("v"), 3, path, "vertex")
         vt = _floats(*lines.text("vt"), 2, path, "uv")

@@ -81,8 +81,10 @@ CASES = {
 }
 
 
+@pytest.mark.parametrize("tiny", [0, 1 << 30], ids=["numpy-lines", "regex-lines"])
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_edge_cases_read_as_the_reference(tmp_path, name):
+def test_edge_cases_read_as_the_reference(tmp_path, monkeypatch, name, tiny):
+    monkeypatch.setattr(obj, "_TINY", tiny)     # both ways of gathering the lines of a kind
     p = tmp_path / "m.obj"
     p.write_bytes(CASES[name].encode())
     check(str(p))
