@@ -500,3 +500,25 @@ def scaled_conductor_eta_k(eta, k, scale, n_mu: int = 64, n_grid: int = 257):
         r0_err = np.where(r > 0, r_new / np.where(r > 0, r, 1.0) - 1.0, 0.0)
     like = eta if np.ndim(eta) else (scale if np.ndim(scale) else eta)
     return tuple(_out(v.reshape(shape), like) for v in (n, kk, rms, r0_err))
+
+
+def shinymetal_lobes(ks, kr):
+    """LuxRender 1.x ``shinymetal`` as a weighted average of two conductors.
+
+    Fact (LuxRender materials/shinymetal.cpp): the BSDF is the SUM of a Blinn(1/u) microfacet
+    lobe with ``FresnelConductor(FresnelApproxEta(Ks), k 0)`` and a specular lobe with
+    ``FresnelConductor(FresnelApproxEta(Kr), 0)``, Ks and Kr clamped to [0, 1].  A mix is an
+    average, so with weight ``a = max Kr / (max Ks + max Kr)`` (0.5 when both are 0) on the
+    specular lobe, the lobes' normal-incidence reflectances become ``Ks / (1 - a)`` and
+    ``Kr / a`` (each <= 1 when max Ks + max Kr <= 1; clipped to 1 above, where shinymetal
+    reflects more than it receives).  Returns ``(a, r0_glossy, r0_mirror)`` (RGB arrays).
+    Error: exact at normal incidence; toward grazing the curve is that of the scaled reflectance
+    (a conductor of R0 = 1 stays 1; Ks's rises from Ks to 1).
+    """
+    ks3 = np.clip(np.resize(np.asarray(ks, dtype=np.float64), 3), 0.0, 1.0)
+    kr3 = np.clip(np.resize(np.asarray(kr, dtype=np.float64), 3), 0.0, 1.0)
+    total = ks3.max() + kr3.max()
+    a = float(kr3.max() / total) if total > 0 else 0.5
+    g = np.minimum(ks3 / (1.0 - a), 1.0) if a < 1 else np.zeros(3)
+    s = np.minimum(kr3 / a, 1.0) if a > 0 else np.zeros(3)
+    return a, g, s

@@ -56,6 +56,11 @@ def write_material(out: Out, scene, mat, name: str, report) -> None:
         elif w.kind == "normal_map":
             report.warn("unsupported-feature", f"normal map of {name!r} dropped (LuxRender 1.x has bump maps only)")
     src = mat.source if (mat.source is not None and mat.source.format == "luxrender") else None
+    if is_read_shinymetal(scene, mat):
+        # the mix of two conductors the reader made of a shinymetal: the statement itself
+        out.add(f'MakeNamedMaterial "{name}" ' + " ".join([string("type", "shinymetal")] + items
+                                                           + [raw(k, p) for k, p in src.params.items()]))
+        return
     if mat.kind == "passthrough":
         if src is None:
             report.warn("unsupported-feature", f"material {mat.name!r} (pass-through) written as matte")
@@ -69,6 +74,34 @@ def write_material(out: Out, scene, mat, name: str, report) -> None:
         if src is not None:
             items += [raw(k, p) for k, p in src.params.items() if k not in _keys(items)]
     out.add(f'MakeNamedMaterial "{name}" ' + " ".join([string("type", t)] + items))
+
+
+def is_read_shinymetal(scene, mat) -> bool:
+    """``mat`` is the unchanged mix of two conductors the LuxRender reader made of a shinymetal
+    (importers/luxrender/materials.py _shinymetal_lobes): its weight is still the one its
+    recorded Ks/Kr give, and both lobes are there."""
+    src = mat.source
+    if mat.kind != "mix" or src is None or src.format != "luxrender" or src.type != "shinymetal":
+        return False
+    if len(mat.children) != 2 or not all(c.endswith(suffix) and c in scene.materials
+                                         for c, suffix in zip(mat.children, rmat.SHINY_LOBES)):
+        return False
+    try:
+        ks, kr = (_record_floats(scene, src.params[k]) if k in src.params else [1.0] for k in ("Ks", "Kr"))
+    except (TypeError, ValueError, KeyError):
+        return False
+    return abs(fresnel_f.shinymetal_lobes(ks, kr)[0] - float(mat.params.get("weight", 0.5))) < 1e-9
+
+
+def _record_floats(scene, prm):
+    """A recorded colour parameter's numbers (a ``texture`` naming a constant: its value)."""
+    v = prm.value
+    if prm.type == "texture":
+        t = scene.textures[str(np.ravel(v)[0]) if not isinstance(v, str) else v]
+        if t.kind != "constant":
+            raise ValueError("not a constant")
+        v = t.params["value"]
+    return [float(x) for x in np.ravel(np.asarray(v, dtype=np.float64))]
 
 
 def _keys(items) -> set:

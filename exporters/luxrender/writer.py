@@ -105,6 +105,9 @@ def write(scene, path: str, report, options: dict) -> list:
 
 
 def _is_folded(scene, name) -> bool:
+    if name.endswith(wmat.rmat.SHINY_LOBES):
+        users = [m for m in scene.materials.values() if name in m.children]
+        return len(users) == 1 and wmat.is_read_shinymetal(scene, users[0])
     if not name.endswith("__base"):
         return False
     users = [m for m in scene.materials.values() if name in m.children]

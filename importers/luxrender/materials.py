@@ -64,7 +64,9 @@ def make_material(name: str, mtype: str, params: dict, st, scene, resolve, repor
                 p[canon] = V.value(params[key])
                 used.add(key)
         if mtype in APPROX:
-            report.warn("approximated-material", f"LuxRender {mtype} {name!r} read as {kind}", st.location)
+            report.warn("approximated-material", f"LuxRender {mtype} {name!r} read as " + (
+                "a mix of a rough and a smooth conductor (its glossy and mirror lobes)"
+                if mtype == "shinymetal" else kind), st.location)
     else:
         kind = "passthrough"
         report.warn("unsupported-plugin", f"LuxRender material type {mtype!r} ({name!r}) kept as a "
@@ -97,6 +99,14 @@ def make_material(name: str, mtype: str, params: dict, st, scene, resolve, repor
         _metal(name, params, p, used, st, resolve, report)
     elif mtype == "shinymetal":
         ks = _constant(V.value(params["Ks"]) if "Ks" in params else 1.0, scene)
+        kr = _constant(V.value(params["Kr"]) if "Kr" in params else 1.0, scene)
+        lobes = _shinymetal_lobes(name, ks, kr, p, scene)
+        if lobes is not None:
+            used.update(("Ks", "Kr"))
+            # the record keeps Ks/Kr/roughness: the LuxRender writer writes the shinymetal back
+            mat = Material(name, "mix", {"weight": lobes[0]}, list(lobes[1:]),
+                           V.record(st, mtype, params, {"type", "bumpmap"}))
+            return _finish(name, mat, params, scene)
         used.update(("Ks", "Kr"))
         if "Kr" in params:
             p["specular_reflectance"] = V.value(params["Kr"])
@@ -118,6 +128,36 @@ def make_material(name: str, mtype: str, params: dict, st, scene, resolve, repor
     mat = Material(name, kind, p, children, V.record(st, mtype, params, used))
     if mtype == "metal2" and "fresnel" in params:     # the texture's name, for the LuxRender writer
         mat.source.params["fresnel"] = params["fresnel"]
+    return _finish(name, mat, params, scene)
+
+
+#: suffixes of the two conductors a shinymetal is read as (the LuxRender writer folds them back)
+SHINY_LOBES = ("__shiny_glossy", "__shiny_mirror")
+
+
+def _shinymetal_lobes(name, ks, kr, p, scene):
+    """shinymetal (a glossy plus a mirror lobe, summed) as a canonical mix of two conductors
+    (``formulas.fresnel.shinymetal_lobes``; eta from ``FresnelApproxEta`` with k 0, as
+    shinymetal.cpp).  Measured on lux1 26path (Mitsuba 3, 128 px): as one conductor with Kr as
+    its tint 22.25 dB, as the two lobes 24.54 (floor 24.80).  Returns (a, glossy, mirror)
+    names, or None for textured Ks/Kr (then one conductor, warned)."""
+    from ...core.formulas import spectra
+    if isinstance(ks, TextureRef) or isinstance(kr, TextureRef):
+        return None
+    a, g_r0, s_r0 = fresnel_f.shinymetal_lobes(*(spectra.to_rgb(x) if isinstance(x, Spectrum) else x
+                                                 for x in (ks, kr)))
+    zero = (0.0, 0.0, 0.0)
+    glossy, mirror = name + SHINY_LOBES[0], name + SHINY_LOBES[1]
+    gp = {k: v for k, v in p.items() if k in ("alpha_u", "alpha_v", "distribution")}
+    gp.update(eta=tuple(float(x) for x in fresnel_f.fresnel_approx_eta_k(g_r0)[0]), k=zero)
+    scene.materials[glossy] = Material(glossy, "conductor", gp)
+    scene.materials[mirror] = Material(mirror, "conductor", {
+        "eta": tuple(float(x) for x in fresnel_f.fresnel_approx_eta_k(s_r0)[0]), "k": zero,
+        "alpha_u": 0.0, "alpha_v": 0.0})
+    return a, glossy, mirror
+
+
+def _finish(name, mat, params, scene):
     bump = V.value(params["bumpmap"]) if "bumpmap" in params else None
     if bump is not None:
         mat.name = name + BASE_SUFFIX
