@@ -7,8 +7,6 @@ nested objects (as ``Param("object", SourceRecord)``, references by id as
 """
 from __future__ import annotations
 
-import os
-
 from ...core.report import ConversionError
 from ...core.scene import Param, SourceRecord
 from . import values
@@ -98,8 +96,8 @@ class Obj:
             params = dict(self.props)
             fn = params.get("filename")
             if fn is not None and fn.type == "string" and self.resolver is not None:
-                path = os.path.abspath(self.resolver.find(fn.value, self.base_dir))
-                if os.path.exists(path):
+                path = self.resolver.find_abs(fn.value, self.base_dir)
+                if self.resolver.exists(path):
                     params["filename"] = Param("string", path)
             for i, (n, o) in enumerate(self.nested):
                 key = n or f"_{i}_{o.tag}"
@@ -193,4 +191,4 @@ def filename(obj: Obj, ctx, key: str = "filename") -> str:
     fn = obj.value(key)
     if not fn:
         return ""
-    return os.path.abspath(ctx.resolver.find(fn, obj.base_dir))
+    return ctx.resolver.find_abs(fn, obj.base_dir)

@@ -115,7 +115,7 @@ def _prefetch_serialized(shapes_, ctx) -> None:
         if sub.props.get("filename") is not None:
             path = ctx.resolver.find(sub.props["filename"].value, sub.base_dir)
             idx = sub.props.get("shape_index")
-            if os.path.exists(path):
+            if ctx.resolver.exists(path):
                 try:
                     index = int(idx.value) if idx is not None else 0
                 except (TypeError, ValueError):

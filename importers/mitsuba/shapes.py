@@ -51,7 +51,7 @@ def _mesh(obj, ctx, t: str) -> str:
            face_colors, srgb_float)
     if key in ctx.mesh_names:
         return ctx.mesh_names[key]
-    if not os.path.exists(path):
+    if not ctx.resolver.exists(path):
         raise ConversionError(f"mesh file {obj.value('filename')!r} not found (looked for {path})", obj.loc)
     stem = os.path.splitext(os.path.basename(path))[0]
     try:

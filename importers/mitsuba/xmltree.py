@@ -100,6 +100,8 @@ class Resolver:
         self.files: list = []
         self._found: dict = {}       # (filename, base_dir, len(search_paths)) -> path found
         self._real: dict = {}        # path -> realpath
+        self._abs: dict = {}         # as _found, absolute
+        self._exists: dict = {}      # path -> os.path.exists
         self.skip_missing = bool(options.get("skip_missing"))
 
     def find(self, filename: str, base_dir: str) -> str:
@@ -111,6 +113,21 @@ class Resolver:
         if found is None:
             found = self._found[key] = self._find(filename, base_dir)
         return found
+
+    def find_abs(self, filename: str, base_dir: str) -> str:
+        """``os.path.abspath(find(...))``, cached (asked by a shape, its mesh and its record)."""
+        key = (filename, base_dir, len(self.search_paths))
+        found = self._abs.get(key)
+        if found is None:
+            found = self._abs[key] = os.path.abspath(self.find(filename, base_dir))
+        return found
+
+    def exists(self, path: str) -> bool:
+        """``os.path.exists``, cached: files do not come or go during one read."""
+        e = self._exists.get(path)
+        if e is None:
+            e = self._exists[path] = os.path.exists(path)
+        return e
 
     def realpath(self, path: str) -> str:
         """``os.path.realpath``, cached for the files of one read (a mesh key asks it per shape)."""
