@@ -56,7 +56,7 @@ def raw(name: str, p: Param) -> str:
     return param(p.type, name, nums(v))
 
 
-def value(kind: str, name: str, v, out: Out, owner: str) -> str:
+def value(kind: str, name: str, v, out: Out, owner: str, mode: str = "") -> str:
     """A canonical Value as a ``color``/``float`` parameter or a ``texture`` reference."""
     if isinstance(v, TextureRef):
         return param("texture", name, '"' + v.name + '"')
@@ -72,7 +72,9 @@ def value(kind: str, name: str, v, out: Out, owner: str) -> str:
         return param("texture", name, '"' + tname + '"')
     if isinstance(v, Spectrum):
         out.report.warn("approximated-spectrum", f"{owner}.{name}: spectrum reduced to RGB for LuxRender")
-        v = spectra.to_rgb(v, "reflectance" if kind == "color" else "unbounded")
+        # mode "emission" for a light's L (as the LuxCore writer's emission): a reflectance
+        # conversion made mitsuba-cbox's light 0.86x red, 1.05x green of LuxCore's
+        v = spectra.to_rgb(v, mode or ("reflectance" if kind == "color" else "unbounded"))
     if kind == "color":
         if isinstance(v, (int, float, np.floating)):
             v = (float(v),) * 3

@@ -241,7 +241,7 @@ def _volume(out, name, md, report):
 
 
 def _light_items(l, out, name):
-    items = [value("color", "L", l.color, out, name)]
+    items = [value("color", "L", l.color, out, name, mode="emission")]
     if l.scale != 1.0:
         items.append(param("float", "gain", nums(l.scale)))
     for k in ("power", "efficacy"):
@@ -305,7 +305,7 @@ def _lights(out, scene, image_path, report):
                                                                     w.source.format == FMT) else []
     gain = [param("float", "gain", nums(w.scale))] if w.scale != 1.0 else []
     if w.kind in ("constant", "envmap"):
-        items = [value("color", "L", w.color, out, "world")] + gain
+        items = [value("color", "L", w.color, out, "world", mode="emission")] + gain
         lt = w.params.get("light_type", "infinite")
         if w.kind == "envmap":
             items.append(string("mapname", image_path(w.filename)))
