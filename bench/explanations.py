@@ -605,6 +605,20 @@ CAUSES: list = [
           "mitsuba-cbox (mitsuba 0.5) 64 px 32 spp: rs_pbrt floor 34.55 (Mitsuba ldsampler 39.78), "
           "seeds 37.36 / 35.28 from the source.",
           kind="renderer", when=all_of(ratio_between(0.98, 1.02), short_above(1.0))),
+    Cause("luxcore simple-mat", "pbrt-v3", "alpha cut-out: LuxCore's mix with a null material",
+          "the back panel is LuxCore `mix` of `null` and the image matte with the amount read from the "
+          "image's alpha channel: a cut-out the lights shine through. pbrt-v3 has no transparent "
+          "material (a `none` child of `mix` still stops the ray; rs_pbrt renders the mix as its "
+          "matte whatever the amount) and reads no alpha channel: the panel is opaque and the room "
+          "behind it dark.",
+          "the written pbrt-v3 file (now rendering, 13.89 dB aligned at 96x72, 32 spp, floor 21.22) with "
+          "back2's material the matte and `\"texture alpha\"` on its shape from a PNG of the image's "
+          "alpha channel (made with bpy for the test): 19.74 dB aligned, mean x0.98 (was x0.79); the "
+          "amount from that PNG in the mix, or the mix replaced by the matte: 14.02 (unchanged).",
+          fix="exporters/pbrt/writer.py obj(): a mix with an interface child -> its other child plus the "
+              "shape's float `alpha` texture (the weight, inverted when needed); and a texture of one "
+              "image channel written as its own greyscale image (needs a PNG reader in core/).",
+          when=all_of(warned("image channel 'alpha' not selectable"), short_above(3.0))),
 ]
 
 
@@ -685,11 +699,6 @@ RULED_OUT: list = [
     RuledOut("luxcore twosided", "blender",
              "the image bump of the back face (Bump node muted: 26.19 -> 26.19 dB aligned)"),
     # pbrt-v3 helper (session 3)
-    RuledOut("luxcore simple-mat", "pbrt-v3",
-             "the alpha-masked mix (now written with a spectrum twin of the amount, so rs_pbrt renders: "
-             "13.89 dB aligned at 96x72, 32 spp, floor 21.22): the written file with the mix replaced by "
-             "its image-textured matte renders the same 14.02 dB; pbrt cannot select the alpha channel "
-             "(warned) but that is not this row's error"),
     RuledOut("mitsuba-cbox (mitsuba3)", "pbrt-v3",
              "after the fix of the reflectance spectra (pbrt-v3's RGB build read them without white "
              "balance: 27.1 -> 34.5 dB at 64 px, 32 spp, floor 35.1; 35.0 with only the Kd spectra as D65 "
