@@ -1,11 +1,12 @@
-"""Mesh-reading and Mitsuba-import speed (issue 4's speed targets), min of 5 runs each.
+"""Mesh-reading and Mitsuba-import speed (issue 4's speed targets): mesh readers min of 5 runs,
+imports min of 100 runs interleaved with mitsuba's (one of ours, one of theirs).
 
     .venv/bin/python bench/mesh_speed.py            # the figures in docs/bench/README.md
 
 1. ``.serialized``: MB/s of mesh data (the inflated payload: what the meshes hold) and of file,
    for the biggest shared ``.serialized`` files, next to zlib alone on the same streams (the
    bound of a single-stream inflate); one shape at a time and all of a file on the thread pool.
-2. PLY and OBJ: MB/s of file on the biggest shared ones.
+2. PLY and OBJ: MB/s of file on the biggest shared ones, and over all shared .obj files.
 3. Mitsuba import (reader: file -> canonical Scene, geometry included) against ``mi.load_file``
    (mitsuba 3.9.1 scalar_rgb) on the geometry-heavy Mitsuba scenes.  Where mitsuba refuses the
    original (a plugin it lacks), both are timed on its Mitsuba 3 export, or with the $-default
@@ -26,6 +27,21 @@ Measured 2026-12-14 (2 shared cores; mesh data | file):
   Before the reader's speed pass (commit 49b5297), min of 100 at the same load: 0.86 (3.40),
   2.34 (2.63), 0.71 (3.25).  Left: expat callbacks + tree resolution ~0.2 ms, object build
   ~0.1 ms, plugin mapping ~0.15 ms on cornell-box.
+- Session 3 (load 5-6, other helpers running; interleaved min of 150 of the session's starting
+  reader, the current one and mi.load_file in one process): veach-mis 0.78 -> 0.60 ms against
+  0.31 (2.52 -> 1.94), mitsuba-cbox 2.42 -> 1.94 against 1.13 (2.14 -> 1.72), cornell-box
+  0.70 -> 0.50 against 0.26 (2.72 -> 1.95); this script's own run: 1.92, 1.73, 1.86.  A run just
+  after mi.load_file is ~15 % slower than one after ours (0.50 vs 0.43 ms on cornell-box).  From:
+  one expat pass resolving includes/defaults/$ as it reads, the cyclic GC paused during a read
+  (12-15 %), tuple nodes, locations made on use, flat lists instead of tree walks, positional
+  dataclass calls, core/obj.py (below).  Left on cornell-box (0.43 ms alone): expat + callbacks
+  ~0.09 ms (its floor with Python handlers), handler work ~0.04, object build ~0.08, plugin
+  mapping ~0.14 (16 bsdfs ~4 us each: records, names, defaults), the rest ~0.08.
+- core/obj.py, same Mesh (tested against a line-by-line reference on every shared .obj):
+  all 48 shared files 52 -> 74 MB/s, Mesh002 (0.68 MB) 62 -> 97-102, sphere.obj (2.9 MB)
+  45-55 -> 64-76, cbox's 8 tiny files ~80 -> ~60 us each.  Not 150 MB/s: numpy's text parser
+  (np.fromstring, the one C number parser numpy has) reads floats at ~130 MB/s and ints at
+  ~330 MB/s here, which alone bounds sphere.obj at ~190 MB/s and holds the GIL (no threads).
 """
 import glob
 import os
@@ -97,7 +113,7 @@ def ply_obj_speed():
     total = sum(os.path.getsize(f) for f in files)
     t = sum(best(lambda: obj.read_obj(f)) for f in files)
     print(f"  all {len(files)} shared .obj files: {total / 1e6:.1f} MB, {total / 1e6 / t:.0f} MB/s "
-          f"(small ones: {1e6 * t / len(files):.0f} us a file on average)")
+          f"({1e6 * t / len(files):.0f} us a file on average)")
 
 
 def interleaved(ours, theirs, k):
