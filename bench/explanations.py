@@ -591,7 +591,10 @@ CAUSES: list = [
           "row); almost all the light inside this box is sky light.",
           "the pbrt-v3 file with `\"rgb L\"` the PFM's solid-angle mean instead of the mapname: 8.94 -> "
           "15.11 dB aligned (96x96, 16 spp, floor 21.07), mean x0.14 -> x0.37; without the sky light "
-          "x0.25/0.10/0.08, without the sun x0.004. The image is mostly clipped white.",
+          "x0.25/0.10/0.08, without the sun x0.004; the PFM re-encoded as Radiance .hdr (which rs_pbrt "
+          "does read) 13.44 dB, mean x0.41/0.32/0.32: with the sky read, the room is still ~2.7x "
+          "darker than the reference (the sky's scale, not measured further). The image is mostly "
+          "clipped white.",
           kind="renderer", partial=True,
           when=all_of(output_matches(r'"string mapname" \[ "[^"]*\.pfm" \]', "a PFM mapname"),
                       ratio_between(0.03, 0.2))),
