@@ -622,6 +622,62 @@ CAUSES: list = [
               "shape's float `alpha` texture (the weight, inverted when needed); and a texture of one "
               "image channel written as its own greyscale image (needs a PNG reader in core/).",
           when=all_of(warned("image channel 'alpha' not selectable"), short_above(3.0))),
+    # --- Lux helper (session 3) --------------------------------------------------------------------
+    Cause(("mitsuba-cbox (mitsuba3)", "matpreview (mitsuba3)", "cornell-box (mitsuba3)"), "luxcore",
+          "LuxCore's own noise is above the source's noise floor",
+          "the converted render has the source's brightness and its error is LuxCore's sampling noise "
+          "(PATHCPU at equal spp is noisier than Mitsuba's path tracer), so the pair cannot reach the "
+          "Mitsuba floor: with LuxCore's seed-to-seed MSE halved plus Mitsuba's, the noise alone gives "
+          "the PSNR measured.",
+          "64 px, 64 spp, threads=1 (bench/render.py render_file, seeds 0 and 1 of the written file): "
+          "mitsuba-cbox (mitsuba3) -> LuxCore 33.14 dB from the source, LuxCore seed floor 31.65 "
+          "(Mitsuba 37.92; noise alone predicts 33.7), mean x0.991; -> .lxs 34.80 (after the emission "
+          "spectrum fix, was 32.00 at x0.926), floor 33.70; matpreview (mitsuba3) -> LuxCore 26.15, "
+          "LuxCore floor 24.59 (Mitsuba 30.67; predicted 26.6), x1.028; cornell-box (mitsuba3) -> "
+          "LuxCore 34.00, LuxCore floor 32.52 (Mitsuba 36.45; predicted 34.6), x1.000.",
+          kind="renderer", when=all_of(ratio_between(0.96, 1.04), short_above(1.0))),
+    Cause("mitsuba-cbox (mitsuba3)", "luxrender", "LuxCore's own noise (ParseLXS renders with LuxCore)",
+          "after the emission-spectrum fix the .lxs render has the source's brightness; its error is "
+          "LuxCore's sampling noise, above Mitsuba's floor.",
+          "64 px, 64 spp, threads=1: 34.80 dB from the source (was 32.00, mean x0.926 -> x0.985), the "
+          ".lxs render's own seed floor 33.70 (Mitsuba 37.92).",
+          kind="renderer", when=all_of(ratio_between(0.96, 1.04), short_above(1.0))),
+    Cause("mitsuba-cbox (mitsuba3)", "luxrender", "light spectrum converted as a reflectance",
+          "the LuxRender writer converted the area light's spectrum to RGB as a reflectance (the LuxCore "
+          "writer: as an emission): the light was 0.86x red and 1.05x green of LuxCore's.",
+          "64 px, 64 spp, threads=1: 32.00 -> 34.80 dB, mean x0.926 -> x0.985.",
+          fix="exporters/luxrender/params.py value(mode=\"emission\") for L (done).",
+          when=ratio_between(0.9, 0.95)),
+    Cause(("veach-mis (mitsuba3)", "matpreview (mitsuba 0.5)", "killeroo-simple (pbrt-v3)"), "luxcore",
+          "LuxCore's own noise (part of the gap)",
+          "LuxCore's PATHCPU at equal spp is noisier than the source renderer: its seed-to-seed PSNR "
+          "is far below the reference's floor, so part of the shortfall is LuxCore's noise.",
+          "threads=1, written file at seeds 0/1: veach-mis 64x36, 256 spp: 27.07 dB from Mitsuba 3 (after "
+          "the specular_reflectance mix, was 25.69), LuxCore floor 28.72 against Mitsuba's 38.49 (noise "
+          "alone predicts ~31.6); matpreview (mitsuba 0.5) 64x48, 64 spp: 16.58, LuxCore floor 16.88 "
+          "(Mitsuba 25.51; predicted 19.4; the rough dielectric sphere is 0.5-1.3x blockwise); "
+          "killeroo-simple 64 px, 64 spp: 27.46 against rs_pbrt, LuxCore floor 27.12 (rs_pbrt 30.18; "
+          "predicted 28.4).",
+          kind="renderer", partial=True, when=short_above(1.0)),
+    Cause("veach-mis (mitsuba3)", "luxcore", "conductor specular_reflectance 0.3 folded into n/k",
+          "the plates' Mitsuba `specular_reflectance` 0.3 (a factor on the Fresnel term) was folded "
+          "into metal2's n/k, which keeps only the normal-incidence reflectance: seen at grazing "
+          "angles the plates rendered 1.45x too bright. Now written exactly as LuxCore `mix` of the "
+          "plain metal2 and a black matte (amount 0.7).",
+          "64x36, 256 spp, threads=1, against Mitsuba 3: 25.69 -> 27.07 dB, mean x1.049 -> x1.008 (the "
+          "plates' blocks x1.42-1.57 -> about 1).",
+          fix="exporters/luxcore/materials.py _scaled_conductor (done).",
+          when=all_of(output_lacks('_black.kd = 0 0 0'), warned("specular_reflectance folded"))),
+    Cause("lux1 26path", "*", "LuxRender shinymetal: reference grey in ParseLXS, read as one conductor",
+          "ParseLXS turned shinymetal into a grey matte (kd 0.9), so the reference was wrong; and the "
+          "reader read it as one conductor with Kr as its tint (0.6 x 0.4 where LuxRender's glossy plus "
+          "mirror lobes reflect 0.6 + 0.4). Now the harness renders it as its two lobes "
+          "(bench/lxs_fixups.py fix-up 13) and the reader reads it so (formulas.fresnel.shinymetal_lobes).",
+          "48 px, 64 spp, threads=1: the source with the shinymetal replaced by matte Kd 0.9 in both the "
+          "reference and the conversion: LuxCore 18.41 -> 27.30 dB (floor 27.55): the whole gap; with "
+          "fix-up 13 (floor 24.59 with the mix's noise) 22.52, and with the two-lobe reader 24.79.",
+          fix="bench/lxs_fixups.py 13 and importers/luxrender/materials.py _shinymetal_lobes (done).",
+          when=warned("shinymetal 'material_4' read as conductor")),
 ]
 
 
@@ -710,4 +766,17 @@ RULED_OUT: list = [
              "the rule folding specular_reflectance (Mitsuba 3 alone, 128x72, 64 spp, GGX 0.833 alpha in "
              "all: the factor kept 27.67 dB, albedo kept (now) 27.47, unconstrained L2 fit 26.97, R0 kept "
              "26.63): the fold costs 0.2 dB"),
+    # Lux helper (session 3)
+    RuledOut("veach-mis (mitsuba3)", "luxcore",
+             "the Beckmann roughness written as GGX: through formulas.roughness.beckmann_to_ggx_alpha "
+             "(x0.833, now written) 25.69 dB against 25.66 with the Beckmann alpha (64x36, 256 spp, "
+             "threads=1)"),
+    RuledOut("veach-mis (mitsuba3)", "luxrender",
+             "the plates' specular_reflectance as an exact LuxRender mix with a black matte (as the "
+             "LuxCore writer now writes it): ParseLXS renders it 23.69 dB, mean x0.951, against 23.94, "
+             "x0.991 with the fold (64x36, 256 spp); the fold kept for .lxs"),
+    RuledOut("killeroo-simple (pbrt-v3)", "lux*",
+             "pbrt plastic as LuxCore glossy2 (64 px, 64 spp, threads=1, 27.47 dB as written): ks as the "
+             "coat's F0 Ks x 0.04 without index 27.46, kd x1.2 27.76, the plastics as matte Kd 27.37; "
+             "LuxCore's own seed floor there is 27.12"),
 ]
