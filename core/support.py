@@ -65,7 +65,7 @@ _TABLE = {
         "uv":           "KDAAKKK",
         "bilerp":       "KKDDDDD",
         "brick":        "DDDDKKD",
-        "vertex_color": "DDKKDKK",
+        "vertex_color": "DDKKKKK",
     },
     "shape": {
         "mesh":        "KKKKKKK",
@@ -100,7 +100,8 @@ _HOW = {
                             "luxcore": "constant 0.5", "cycles": "mid grey"},
     ("texture", "brick"): {"pbrt-v3": "constant", "pbrt-v4": "constant", "mitsuba-0.6": "0.5",
                            "mitsuba-3": "0.5", "cycles": "mid grey"},
-    ("texture", "vertex_color"): {"pbrt-v3": "constant", "pbrt-v4": "constant", "luxrender": "constant",
+    ("texture", "vertex_color"): {"pbrt-v3": "constant", "pbrt-v4": "constant",
+                                  "luxrender": "hitpointcolor (PLY red/green/blue)",
                                   "luxcore": "hitpointcolor (PLY red/green/blue)"},
 }
 

@@ -95,3 +95,35 @@ def test_changed_colours_are_written_as_float_red_green_blue(tmp_path):
     head = open([f for f in files if f.endswith(".ply")][0], "rb").read(400).decode("latin-1")
     assert "property float red" in head and "property float r\n" not in head
     assert np.allclose(_pixel(str(out)), (0.1, 0.7, 0.3), atol=0.01)
+
+
+LXS = """LookAt 0 0 2  0 0 0  0 1 0
+Camera "perspective" "float fov" [5]
+Film "fleximage" "integer xresolution" [8] "integer yresolution" [8]
+WorldBegin
+LightSource "infinite" "color L" [1 1 1]
+Texture "vc" "color" "hitpointcolor"
+MakeNamedMaterial "m" "string type" ["matte"] "texture Kd" ["vc"]
+NamedMaterial "m"
+Shape "plymesh" "string filename" ["q.ply"]
+WorldEnd
+"""
+
+
+def test_luxrender_hitpointcolor(tmp_path):
+    """LuxRender's hitpointcolor: ParseLXS renders uchar 128 as 0.50 as LuxCore does; read as
+    vertex_color with raw colours, written back as hitpointcolor, rendering the same."""
+    from render import render_file
+    d = tmp_path / "src"
+    d.mkdir()
+    _quad(d / "q.ply", ["red", "green", "blue"], "u1", (128, 64, 255))
+    (d / "s.lxs").write_text(LXS)
+    src = render_file(str(d / "s.lxs"), "lxs", 8, 8, spp=16, threads=1).reshape(-1, 3).mean(0)
+    assert np.allclose(src, (128 / 255, 64 / 255, 1.0), atol=0.02), src
+    s = pipeline.read_file(str(d / "s.lxs"), Report())
+    assert s.textures["vc"].kind == "vertex_color"
+    assert np.allclose(next(iter(s.meshes.values())).colors, (128 / 255, 64 / 255, 1.0))
+    files = pipeline.write_scene(s, str(tmp_path / "out" / "o.lxs"), "luxrender", Report())
+    assert '"hitpointcolor"' in "".join(open(f).read() for f in files if f.endswith(".lxs"))
+    got = render_file(str(tmp_path / "out" / "o.lxs"), "lxs", 8, 8, spp=16, threads=1).reshape(-1, 3).mean(0)
+    assert np.allclose(got, src, atol=0.02)

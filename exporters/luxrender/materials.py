@@ -288,7 +288,7 @@ def _rgb(v):
 
 KIND_TO_TEX = {"image": "imagemap", "constant": "constant", "scale": "scale", "mix": "mix",
                "checkerboard": "checkerboard", "dots": "dots", "fbm": "fbm", "wrinkled": "wrinkled",
-               "windy": "windy", "marble": "marble", "brick": "brick", "uv": "uv"}
+               "windy": "windy", "marble": "marble", "brick": "brick", "uv": "uv", "vertex_color": "hitpointcolor"}
 TEX_FLOATS = {"amount", "octaves", "roughness", "scale", "variation", "gamma", "gain", "dimension",
               "brickwidth", "brickheight", "brickdepth", "mortarsize"}
 

@@ -114,7 +114,9 @@ def make_object(st, stype, prm, state, scene, resolve, report):
         if path is None:
             raise ConversionError(f"PLY file {written!r} not found (LuxRender resolves it from the main "
                                   ".lxs folder)", loc)
-        mesh = ply.read_ply(path)
+        # uchar colours / 255 raw, as ParseLXS's hitpointcolor renders them (LuxRender 1.x itself
+        # not checked): tests/test_lux_vertex_colors.py
+        mesh = ply.read_ply(path, int_srgb=False)
         mesh.name = _unique(scene, os.path.splitext(os.path.basename(path))[0])
         scene.meshes[mesh.name] = mesh
         shape = Shape("mesh", mesh=mesh.name)

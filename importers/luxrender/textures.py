@@ -30,6 +30,8 @@ KINDS = {
                         "brickwidth": "brick_width", "brickheight": "brick_height",
                         "brickdepth": "brick_depth", "mortarsize": "mortar_size", "brickbond": "brick_bond"}),
     "uv": ("uv", {}),
+    # the mesh's PLY vertex colours (red/green/blue; ParseLXS measured: uchar / 255 raw, as LuxCore)
+    "hitpointcolor": ("vertex_color", {}),
     "blackbody": ("constant", {}),
 }
 STRINGS = {"filter", "wrap", "channel", "brick_bond"}
