@@ -779,4 +779,9 @@ RULED_OUT: list = [
              "pbrt plastic as LuxCore glossy2 (64 px, 64 spp, threads=1, 27.47 dB as written): ks as the "
              "coat's F0 Ks x 0.04 without index 27.46, kd x1.2 27.76, the plastics as matte Kd 27.37; "
              "LuxCore's own seed floor there is 27.12"),
+    RuledOut("luxcore twosided", "mitsuba-3",
+             "the sky's units and the area light (mitsuba-writer): a white plane under the written sunsky "
+             "has LuxCore sky2's luminance (irradiance 2.95 vs 2.97; Mitsuba's zenith sky is redder: R 1.80 "
+             "vs 0.87); the scene with the sky removed renders x1.005-1.012 of LuxCore's; with the light "
+             "removed Mitsuba is x1.6-2.0 on the visible surfaces (64x48, 32 spp): not explained by either"),
 ]
