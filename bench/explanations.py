@@ -678,6 +678,19 @@ CAUSES: list = [
           "fix-up 13 (floor 24.59 with the mix's noise) 22.52, and with the two-lobe reader 24.79.",
           fix="bench/lxs_fixups.py 13 and importers/luxrender/materials.py _shinymetal_lobes (done).",
           when=warned("shinymetal 'material_4' read as conductor")),
+    # mitsuba-writer helper (session 3)
+    Cause("lux1 fullcornell", "mitsuba-3", "substrate (glossy) Ks read as a tint, not the coat's F0",
+          "the green wall's LuxRender substrate (glossy: Kd green, Ks an image) is read as a "
+          "coated_diffuse whose Ks tints a 1.5-IOR coat (F0 0.04); LuxCore's glossy2, which renders "
+          "the .lxs, takes Ks as the coat's normal-incidence reflectance, so its wall reflects the "
+          "bright sky and saturates white where Mitsuba's stays green.",
+          "the written Mitsuba 3 file (128 px, 64 spp) with material_18's roughplastic at int_ior 5.83 "
+          "(F0 0.5) instead of the Ks image tint: 14.55 -> 17.06 dB aligned (floor 23.09), mean "
+          "x0.878 -> x0.985.",
+          fix="importers/luxrender (and luxcore) glossy: Ks as the coat's F0 (an IOR), as the "
+              "blender-view entry for luxcore twosided says.",
+          partial=True, when=all_of(warned("substrate 'material_18' read as coated_diffuse"),
+                                    output_has('<ref name="specular_reflectance" id="Ks-map-green"/>'))),
 ]
 
 
