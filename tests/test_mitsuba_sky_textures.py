@@ -146,3 +146,13 @@ def test_envmap_gamma_baked_into_a_linear_copy(tmp_path, target):
     assert len(baked) == 1
     assert np.allclose(read_image(baked[0]), envf.apply_image_gamma(img, 2.2), rtol=1e-6)
     assert read_image(baked[0])[0, 1, 0] == pytest.approx(0.5 ** 2.2, rel=1e-5)
+
+
+def test_image_channel_is_warned(tmp_path):
+    """LuxCore imagemap ``channel`` (e.g. alpha as a mix amount): Mitsuba cannot select it (warned)."""
+    s = Scene(textures={"a": Texture("a", "image", {"filename": "x.png", "channel": "alpha"}, "float")},
+              materials={"m": Material("m", "mix", {"weight": TextureRef("a")}, ["d1", "d2"]),
+                         "d1": Material("d1", "diffuse"), "d2": Material("d2", "diffuse")})
+    r = Report()
+    writer.write(s, str(tmp_path / "s.xml"), r, {"target": "mitsuba-3"})
+    assert any("channel 'alpha' not selectable" in w.message for w in r.warnings)

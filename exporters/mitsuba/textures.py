@@ -78,6 +78,11 @@ class TextureWriter:
         if tex.kind == "image":
             e = o.obj("texture", "bitmap", tid)
             e.add(o.string("filename", self.w.texture_file(p.get("filename", ""))))
+            if p.get("channel") not in (None, "rgb", "default"):
+                # Mitsuba's bitmap has no channel choice: a float lookup reads the RGB's luminance
+                self.w.warn("approximated-texture", f"texture {tex.name!r}: image channel {p['channel']!r} "
+                            "not selectable in Mitsuba; the image's RGB (as luminance where a float is "
+                            "read) used")
             if p.get("filter") and p["filter"] != "bilinear":
                 e.add(o.string("filter_type", p["filter"]))
             if p.get("wrap") and p["wrap"] != "repeat":
