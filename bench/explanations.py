@@ -797,4 +797,8 @@ RULED_OUT: list = [
              "has LuxCore sky2's luminance (irradiance 2.95 vs 2.97; Mitsuba's zenith sky is redder: R 1.80 "
              "vs 0.87); the scene with the sky removed renders x1.005-1.012 of LuxCore's; with the light "
              "removed Mitsuba is x1.6-2.0 on the visible surfaces (64x48, 32 spp): not explained by either"),
+    RuledOut("luxcore twosided", "mitsuba-3",
+             "the light panel as an occluder of the sky (mitsuba-writer): with the panel removed from both "
+             "files the sky-lit ratio stays x1.64-1.99; the nearest floor rows match in green and blue "
+             "(x0.91, x1.06; red x1.49, Mitsuba's redder zenith sky): the excess is in the far half"),
 ]
