@@ -13,6 +13,7 @@ normals splits the position.  ``uvs`` are as stored (OBJ's v is up).
 from __future__ import annotations
 
 import re
+import warnings
 
 import numpy as np
 
@@ -123,12 +124,57 @@ class _TinyLines:
         return (b"\n" + lines).replace(b"\n" + kind.encode(), b"\n" + b" " * len(kind))[1:], lines.count(b"\n")
 
 
+#: from this size on, :func:`_fixed_point` is tried (below, its checks cost more than they save)
+_FIXED_POINT_MIN = 65536
+
+
+def _fixed_point(text: bytes):
+    """The numbers of ``text`` when every word is a plain decimal with the same count d of
+    fractional digits ("-0.049068", as exporters write ``%.6f``), else None.  Read as integers
+    with the dot removed (numpy's integer parser is ~2.5x its float one) divided by 10^d: with
+    |integer| < 2^53 both operands are exact, so the division's correct rounding gives the
+    correctly rounded value of the decimal, what strtod (and np.fromstring) gives; a "-0..."
+    word keeps its negative zero."""
+    for c in (b"e", b"E", b"n", b"N", b"+"):        # exponents, inf, nan, signs: the float parser
+        if c in text:
+            return None
+    a = np.frombuffer(text, dtype=np.uint8)
+    if np.count_nonzero(a < 32) != text.count(b"\n") + text.count(b"\t") + text.count(b"\r"):
+        return None
+    blank = a <= 32
+    ends = np.flatnonzero(blank[1:] > blank[:-1])        # the last byte of each word
+    dots = np.flatnonzero(a == 46)
+    if not len(ends) or len(dots) != len(ends):
+        return None
+    d = int(ends[0] - dots[0])
+    # one dot in each word (after the previous word's end), d digits before the word's end
+    if not 1 <= d <= 15 or np.any(ends - dots != d) or np.any(dots[1:] <= ends[:-1]):
+        return None
+    with warnings.catch_warnings():         # a stray byte ends numpy's reading early (it warns)
+        warnings.simplefilter("ignore", DeprecationWarning)
+        try:
+            ints = np.fromstring(text.replace(b".", b""), dtype=np.int64, sep=" ")
+        except ValueError:
+            return None
+    if ints.size != len(ends) or np.abs(ints).max() >= 2 ** 53:    # (any other byte: fewer numbers)
+        return None
+    out = ints / 10.0 ** d
+    if b"-0" in text:
+        zero = np.flatnonzero(ints == 0)
+        if len(zero):
+            starts = np.flatnonzero(blank[:-1] > blank[1:]) + 1
+            out[zero[a[starts[zero]] == 45]] = -0.0
+    return out
+
+
 def _floats(text: bytes, count: int, width: int, path: str, what: str) -> np.ndarray:
     if count == 0:
         return np.zeros((0, width))
     if b"#" in text:
         raise ConversionError(f"comment inside OBJ {what} lines is not supported", Location(path))
-    flat = np.fromstring(text, dtype=np.float64, sep=" ")     # whitespace-separated, parsed in C
+    flat = _fixed_point(text) if len(text) >= _FIXED_POINT_MIN else None
+    if flat is None:
+        flat = np.fromstring(text, dtype=np.float64, sep=" ")     # whitespace-separated, parsed in C
     if flat.size < count:
         raise ValueError(f"unparsable {what} numbers")
     if flat.size == count * width:

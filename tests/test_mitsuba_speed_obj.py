@@ -96,3 +96,29 @@ def test_mixed_corner_forms_are_a_located_error(tmp_path):
     with pytest.raises(ConversionError) as e:
         obj.read_obj(str(p))
     assert "mix" in e.value.message and e.value.location.path == str(p)
+
+
+FIXED = ["  0.000000 -0.000000 1.500000\n  -2.250000 0.100000 -0.000001\n",
+         "  .5 -.5 -0.0\n", "\t12345678.123456 -98765432.654321\r\n",
+         "  0.1 0.2 0.3\n" * 2000]
+NOT_FIXED = ["  1.0 2.00\n", "  1e-3 2.0\n", "  1.5.5 2.0\n", "  1 2.0\n", "  +1.0 2.0\n", "  1-2.0 3.0\n",
+             "  nan 1.0\n", "  1234567890123456.5 0.0\n"]
+
+
+@pytest.mark.parametrize("text", FIXED + NOT_FIXED)
+def test_fixed_point_reading_is_strtod_bit_for_bit(text):
+    got = obj._fixed_point(text.encode())
+    if text in NOT_FIXED:
+        assert got is None
+        return
+    want = np.fromstring(text.encode(), dtype=np.float64, sep=" ")
+    assert got is not None and got.view(np.int64).tolist() == want.view(np.int64).tolist()
+
+
+def test_fixed_point_on_random_decimals():
+    rng = np.random.default_rng(7)
+    for d in (1, 3, 6, 9):
+        x = rng.normal(scale=10.0 ** rng.integers(-3, 5), size=3000)
+        text = ("  " + " ".join(f"{v:.{d}f}" for v in x) + "\n").encode()
+        want = np.fromstring(text, dtype=np.float64, sep=" ")
+        assert obj._fixed_point(text).view(np.int64).tolist() == want.view(np.int64).tolist()
