@@ -801,4 +801,9 @@ RULED_OUT: list = [
              "the light panel as an occluder of the sky (mitsuba-writer): with the panel removed from both "
              "files the sky-lit ratio stays x1.64-1.99; the nearest floor rows match in green and blue "
              "(x0.91, x1.06; red x1.49, Mitsuba's redder zenith sky): the excess is in the far half"),
+    RuledOut("luxcore alloy", "blender",
+             "Cycles' own noise (seed-to-seed 36.94 dB; the imported.blend with the metal at roughness "
+             "0.562 rendered at 8x the spp: 27.73 dB aligned, against 27.53 at 64 spp) and the red matte "
+             "monkey (x1.013, 8-bit MSE 10 against 128 over the rest): the gap is the metal2 floor and the "
+             "matte/metal2 mix"),
 ]
