@@ -598,7 +598,7 @@ CAUSES: list = [
           kind="renderer", partial=True,
           when=all_of(output_matches(r'"string mapname" \[ "[^"]*\.pfm" \]', "a PFM mapname"),
                       ratio_between(0.03, 0.2))),
-    Cause(("cornell-box (mitsuba3)", "mitsuba-cbox (mitsuba 0.5)"), "pbrt-v3",
+    Cause(("cornell-box (mitsuba3)", "mitsuba-cbox (mitsuba 0.5)", "mitsuba-cbox (mitsuba3)"), "pbrt-v3",
           "rs_pbrt's own noise is above the source's noise floor",
           "the converted render matches the source's brightness (mean x0.999 / x0.998) and its error "
           "is rs_pbrt's sampling noise: rs_pbrt's seed-to-seed PSNR is below Mitsuba's (its path "
@@ -606,7 +606,9 @@ CAUSES: list = [
           "cornell-box 128 px 64 spp: rs_pbrt seed 0 against seed 1 of the written file 34.97 dB "
           "(Mitsuba's floor 36.39); the seed 0 render is 36.57 dB from the source, seed 1 34.21. "
           "mitsuba-cbox (mitsuba 0.5) 64 px 32 spp: rs_pbrt floor 34.55 (Mitsuba ldsampler 39.78), "
-          "seeds 37.36 / 35.28 from the source.",
+          "seeds 37.36 / 35.28 from the source. mitsuba-cbox (mitsuba3) 128 px 64 spp, after the reflectance "
+          "spectra fix (27.17 -> 35.74 dB, mean x1.003): rs_pbrt floor 35.41 (Mitsuba 38.37), seeds "
+          "38.29 / 35.51 from the source.",
           kind="renderer", when=all_of(ratio_between(0.98, 1.02), short_above(1.0))),
     Cause("luxcore simple-mat", "pbrt-v3", "alpha cut-out: LuxCore's mix with a null material",
           "the back panel is LuxCore `mix` of `null` and the image matte with the amount read from the "
