@@ -54,3 +54,11 @@ def test_luxcore_cornell_brightness_matches_luxcore(tmp_path):
     cyc = render_file(src, "cycles", 32, 32, 32, seed=0)
     ratio = float(cyc.mean() / lux.mean())
     assert 0.97 < ratio < 1.035, ratio
+
+
+def test_mitsuba_tent_default_radius_is_one_pixel():
+    # Mitsuba's tent without a radius is 1 px (Mitsuba 3.9.1's own default): Cycles' Gaussian of
+    # its deviation 1/sqrt(6) has width 4/sqrt(6) (cornell-box (mitsuba3) -> blender 29.88 -> 34.93 dB)
+    ftype, width, _ = cycles.pixel_filter_to_cycles("tent", {})
+    assert ftype == "GAUSSIAN" and abs(width - 4.0 / np.sqrt(6.0)) < 1e-12
+    assert abs(cycles.pixel_filter_to_cycles("triangle", {})[1] - 8.0 / np.sqrt(6.0)) < 1e-12   # pbrt: 2 px

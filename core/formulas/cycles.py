@@ -82,11 +82,18 @@ def lens_radius_for_fstop(fstop: float, lens_mm: float) -> float:
 CYCLES_DEFAULT_FILTER = ("BLACKMAN_HARRIS", 1.5)
 
 
+#: Mitsuba's ``tent`` (0.6 and 3) has radius 1 px unless set (Mitsuba 3.9.1: ``load_dict({"type":
+#: "tent"}).radius()`` is 1.0); pbrt's ``triangle`` defaults to 2 (core.scene.FILTER_RADIUS)
+TENT_DEFAULT_RADIUS = 1.0
+
+
 def _filter_radius(kind: str, params: dict) -> float:
     from ..scene import FILTER_RADIUS
     for key in ("radius_x", "radius", "radius_y"):
         if key in params:
             return float(params[key])
+    if kind == "tent":
+        return TENT_DEFAULT_RADIUS
     return FILTER_RADIUS.get(kind, 2.0 if kind != "blackmanharris" else 1.5)
 
 
