@@ -610,20 +610,19 @@ CAUSES: list = [
           "spectra fix (27.17 -> 35.74 dB, mean x1.003): rs_pbrt floor 35.41 (Mitsuba 38.37), seeds "
           "38.29 / 35.51 from the source.",
           kind="renderer", when=all_of(ratio_between(0.98, 1.02), short_above(1.0))),
-    Cause("luxcore simple-mat", "pbrt-v3", "alpha cut-out: LuxCore's mix with a null material",
+    Cause("luxcore simple-mat", "pbrt-v3", "alpha cut-out read from the image's luminance, not its alpha",
           "the back panel is LuxCore `mix` of `null` and the image matte with the amount read from the "
-          "image's alpha channel: a cut-out the lights shine through. pbrt-v3 has no transparent "
-          "material (a `none` child of `mix` still stops the ray; rs_pbrt renders the mix as its "
-          "matte whatever the amount) and reads no alpha channel: the panel is opaque and the room "
-          "behind it dark.",
-          "the written pbrt-v3 file (now rendering, 13.89 dB aligned at 96x72, 32 spp, floor 21.22) with "
-          "back2's material the matte and `\"texture alpha\"` on its shape from a PNG of the image's "
-          "alpha channel (made with bpy for the test): 19.74 dB aligned, mean x0.98 (was x0.79); the "
-          "amount from that PNG in the mix, or the mix replaced by the matte: 14.02 (unchanged).",
-          fix="exporters/pbrt/writer.py obj(): a mix with an interface child -> its other child plus the "
-              "shape's float `alpha` texture (the weight, inverted when needed); and a texture of one "
-              "image channel written as its own greyscale image (needs a PNG reader in core/).",
-          when=all_of(warned("image channel 'alpha' not selectable"), short_above(3.0))),
+          "image's alpha channel: a cut-out the lights shine through. The writer now writes it as the "
+          "shape's `alpha` texture (Writer._cutout; a `none` child of pbrt's `mix` still stops the ray), "
+          "but pbrt reads a float image as its luminance (no channel choice, warned), and pbrt-v3 cuts "
+          "only where alpha is 0.",
+          "96x72, 32 spp, floor 21.22: as written before (opaque panel) 13.89 dB aligned, mean x0.79; with "
+          "the shape alpha from the luminance (now) 18.37; with it from a PNG of the image's alpha "
+          "channel (made with bpy for the test) 19.74, mean x0.98.",
+          partial=True,
+          fix="a texture of one image channel written as its own greyscale image for pbrt (needs a PNG "
+              "reader in core/; exporters/pbrt/textures.py image branch).",
+          when=all_of(warned("image channel 'alpha' not selectable"), short_above(1.0))),
     # --- Lux helper (session 3) --------------------------------------------------------------------
     Cause(("mitsuba-cbox (mitsuba3)", "matpreview (mitsuba3)", "cornell-box (mitsuba3)"), "luxcore",
           "LuxCore's own noise is above the source's noise floor",

@@ -108,3 +108,55 @@ def test_blender_view_folds_the_factor_into_ior_extinction(blender, tmp_path):
     assert np.allclose(_albedo(n, k), 0.3 * _albedo(ETA, K), rtol=1e-5)
     assert node.distribution == "BECKMANN"
     assert "specular_reflectance folded" in " ".join(str(w) for w in rep.warnings)
+
+
+MASK_XML = """<scene version="3.0.0">
+  <integrator type="path"><integer name="max_depth" value="2"/></integrator>
+  <sensor type="perspective"><float name="fov" value="20"/>
+    <transform name="to_world"><lookat origin="0,0,5" target="0,0,0" up="0,1,0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/></film>
+  </sensor>
+  <bsdf type="mask" id="cut"><float name="opacity" value="{op}"/>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.8, 0.8"/></bsdf></bsdf>
+  <shape type="obj"><string name="filename" value="plate.obj"/><ref id="cut"/></shape>
+  <emitter type="constant"><rgb name="radiance" value="0.2, 0.4, 1.0"/></emitter>
+</scene>"""
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_opacity_mask_becomes_the_shape_alpha(tmp_path, target):
+    """Mitsuba mask (and a mix with an interface child, LuxCore's null) is a cut-out: the shape's
+    alpha, not a material (the writer dropped it: the plate rendered opaque)."""
+    (tmp_path / "plate.obj").write_text("v -3 -3 0\nv 3 -3 0\nv 3 3 0\nv -3 3 0\nf 1 2 3 4\n")
+    (tmp_path / "m.xml").write_text(MASK_XML.format(op=0.0))
+    out = tmp_path / target / "s.pbrt"
+    out.parent.mkdir()
+    rep = Report()
+    pipeline.write_scene(pipeline.read_file(str(tmp_path / "m.xml"), Report()), str(out), target, rep)
+    text = out.read_text()
+    assert '"float alpha" [ 0 ]' in text
+    if target == "pbrt-v3":
+        img = render.render_file(str(out), "rs_pbrt", 16, 16, 4, 0)[4:12, 4:12].mean((0, 1))
+        assert np.allclose(img, (0.2, 0.4, 1.0), rtol=0.05), img      # the sky through the cut-out
+
+
+def test_mix_with_an_interface_child_is_a_cut_out(tmp_path):
+    from pbr_bridge.core.scene import Material, TextureRef, Texture
+    from pbr_bridge.exporters.pbrt import writer
+    (tmp_path / "plate.obj").write_text("v -3 -3 0\nv 3 -3 0\nv 3 3 0\nv -3 3 0\nf 1 2 3 4\n")
+    (tmp_path / "m.xml").write_text(MASK_XML.format(op=1.0))
+    s = pipeline.read_file(str(tmp_path / "m.xml"), Report())
+    s.textures["a"] = Texture("a", "checkerboard", {"tex1": 0.0, "tex2": 1.0}, value_type="float")
+    s.materials["null"] = Material("null", "interface", {})
+    s.materials["white"] = Material("white", "diffuse", {})
+    s.materials["cutmix"] = Material("cutmix", "mix", {"weight": TextureRef("a")}, children=["white", "null"])
+    for o in s.objects:
+        o.material = "cutmix"
+    out = tmp_path / "mix" / "s.pbrt"
+    out.parent.mkdir()
+    writer.write(s, str(out), Report(), {"target": "pbrt-v3"})
+    text = out.read_text()
+    # children[1] (the interface) has weight a, so the white's opacity is 1 - a
+    assert 'Texture "a__one_minus" "float" "mix" "float tex1" [ 1 ] "float tex2" [ 0 ] "texture amount" [ "a" ]' in text
+    assert '"texture alpha" [ "a__one_minus" ]' in text
+    assert 'NamedMaterial "white"' in text

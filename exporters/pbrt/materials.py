@@ -433,7 +433,9 @@ class MaterialWriter:
                 else:
                     self.warn("unsupported-feature", f"material {m.name!r}: normal map dropped")
             elif base.kind == "mask":
-                self.warn("unsupported-feature", f"material {m.name!r}: opacity mask dropped")
+                # the opacity goes to the shapes using it (Writer._cutout: the shape's alpha)
+                self.warn("approximated-material", f"material {m.name!r}: opacity mask written as the "
+                                                   "alpha of the shapes that use it")
             child = base.children[0] if base.children else ""
             if child not in materials:
                 base = None

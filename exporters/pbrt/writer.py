@@ -32,6 +32,59 @@ from .sky import sun_light_irradiance, write_sky_world
 from .textures import texture_statement
 
 class Writer(OptionsMixin):
+    def _cutout(self, name):
+        """(material to name, opacity or None) for an object's material: a Mitsuba ``mask`` in its
+        wrapper chain, or a ``mix`` with one ``interface`` child (LuxCore's mix with ``null``), is
+        a cut-out, which pbrt expresses as the shape's float ``alpha`` texture (pbrt-v3/v4
+        file-format pages, "alpha" on triangle meshes), not as a material."""
+        mats = self.scene.materials
+        m = mats[name]
+        if m.kind == "mix" and len(m.children) == 2:
+            kinds = [mats[c].kind if c in mats else None for c in m.children]
+            if kinds.count("interface") == 1:
+                other = 0 if kinds[1] == "interface" else 1
+                w = m.params.get("weight", 0.5)       # the weight of children[1]
+                if other == 0:
+                    w = ("1-", w) if isinstance(w, TextureRef) else 1.0 - float(w)
+                return m.children[other], w
+        b, seen = m, set()
+        while b.kind in ("bump", "normal_map", "two_sided", "mask") and b.name not in seen:
+            seen.add(b.name)
+            if b.kind == "mask":
+                return name, b.params.get("opacity", 1.0)
+            if not b.children or b.children[0] not in mats:
+                break
+            b = mats[b.children[0]]
+        return name, None
+
+    def _with_alpha(self, o, stmt, alpha, lines, pad):
+        """``stmt`` with the cut-out ``alpha`` (a float, a TextureRef, or ("1-", TextureRef))."""
+        if alpha is None or alpha == 1.0 or '"alpha"' in stmt or " alpha\"" in stmt:
+            return stmt
+        mesh = stmt.startswith(('Shape "trianglemesh"', 'Shape "plymesh"'))
+        if not mesh and not self.v4:
+            self.warn("unsupported-feature", f"object {o.name!r}: opacity cut-out dropped (pbrt-v3 takes "
+                                             "alpha on triangle meshes only)")
+            return stmt
+        pl = ParamList(self.version)
+        if isinstance(alpha, tuple):            # 1 - texture: pbrt's mix texture lerps tex1 -> tex2
+            tex = f"{alpha[1].name}__one_minus"
+            lines.append(f'{pad}    Texture {string(tex)} "float" "mix" "float tex1" [ 1 ] "float tex2" [ 0 ] '
+                         f'"texture amount" [ {string(alpha[1].name)} ]')
+            pl.texture("alpha", tex)
+        elif isinstance(alpha, TextureRef):
+            pl.texture("alpha", alpha.name)
+        else:
+            a = float(alpha)
+            if not self.v4 and 0.0 < a < 1.0:
+                self.warn("approximated-material", f"object {o.name!r}: opacity {a:g} written as pbrt-v3 alpha, "
+                                                   "which only cuts where it is 0")
+            pl.float("alpha", a)
+        if not self.v4:
+            self.warn("approximated-material", f"object {o.name!r}: opacity written as the shape's alpha "
+                                               "(pbrt-v3 cuts where it is 0 and keeps the rest opaque)")
+        return stmt + pl.lines()
+
     def _mix_amount_twin(self, t):
         """pbrt-v3's mix looks its ``amount`` up as a spectrum texture (MixMaterial:
         GetSpectrumTexture("amount")); a float texture there stops rs_pbrt ("Couldn't find spectrum
@@ -301,7 +354,9 @@ class Writer(OptionsMixin):
             if o.interior_medium or o.exterior_medium or self.media_default:
                 lines.append(f"{pad}    MediumInterface {string(o.interior_medium)} {string(o.exterior_medium)}")
             mat = o.material
+            alpha = None
             if mat and mat in self.scene.materials:
+                mat, alpha = self._cutout(mat)
                 lines.append(f"{pad}    NamedMaterial {string(mat)}")
             elif mat:
                 self.warn("approximated-material", f"object {o.name!r} names missing material {mat!r}")
@@ -322,6 +377,7 @@ class Writer(OptionsMixin):
                 lines.append(f"{pad}    AreaLightSource \"diffuse\"{pl.lines(pad + '        ')}")
             if o.shape.flip_normals:
                 lines.append(f"{pad}    ReverseOrientation")
+            stmt = self._with_alpha(o, stmt, alpha, lines, pad)
             lines.append(pad + "    " + stmt.replace("\n", "\n" + pad + "    "))
         lines.append(f"{pad}AttributeEnd")
         self.lines.extend(lines)
