@@ -401,9 +401,10 @@ CAUSES: list = [
           "LuxCore's sky2 and sun are in LuxCore's units (a gain-1 sun gives ~1e5 on a white plane); "
           "Mitsuba 3's sunsky at scale 1 gives ~1-2 (sun) and ~0.1-0.9 (sky).",
           "lux1 fullcornell at 64 px, 32 spp: 7.46 -> 15.67 dB with sun_scale/sky_scale from "
-          "formulas.sky.mitsuba3_sunsky_scales_for_luxcore (then 14.25 once the images were written "
-          "instead of 0.5 and LuxCore sky2's irradiance was measured directly: a white plane under "
-          "LuxCore sky2 alone is 3.4x what the Preetham-based LUXCORE_SKY2_TO_PREETHAM predicts).",
+          "formulas.sky.mitsuba3_sunsky_scales_for_luxcore (14.07 aligned at 128 px, 64 spp once the "
+          "scaled images are written instead of 0.5; mean still x0.34). The sky part checked: a white "
+          "6x6 floor under LuxCore sky2 alone (T 2.2, zenith) has 14.21e3 luminance irradiance per unit "
+          "gain, the formula 14.26e3; twosided's floor under the sky alone: Mitsuba x0.93-0.97 of LuxCore.",
           fix="exporters/mitsuba/lights.py _lux_sunsky_units (done).",
           when=all_of(output_has('type="sunsky"'), output_lacks('name="sky_scale"'))),
     Cause("luxcore twosided", "mitsuba-[03]*", "sky below the horizon: black in Mitsuba's sunsky",
@@ -472,9 +473,10 @@ CAUSES: list = [
           "LuxCore's sky2 and sun are in LuxCore's units (a gain-1 sun gives ~1e5 on a white plane); "
           "Mitsuba 3's sunsky at scale 1 gives ~1-2 (sun) and ~0.1-0.9 (sky).",
           "lux1 fullcornell at 64 px, 32 spp: 7.46 -> 15.67 dB with sun_scale/sky_scale from "
-          "formulas.sky.mitsuba3_sunsky_scales_for_luxcore (then 14.25 once the images were written "
-          "instead of 0.5 and LuxCore sky2's irradiance was measured directly: a white plane under "
-          "LuxCore sky2 alone is 3.4x what the Preetham-based LUXCORE_SKY2_TO_PREETHAM predicts).",
+          "formulas.sky.mitsuba3_sunsky_scales_for_luxcore (14.07 aligned at 128 px, 64 spp once the "
+          "scaled images are written instead of 0.5; mean still x0.34). The sky part checked: a white "
+          "6x6 floor under LuxCore sky2 alone (T 2.2, zenith) has 14.21e3 luminance irradiance per unit "
+          "gain, the formula 14.26e3; twosided's floor under the sky alone: Mitsuba x0.93-0.97 of LuxCore.",
           fix="exporters/mitsuba/lights.py _lux_sunsky_units (done).",
           when=all_of(output_has('type="sunsky"'), output_lacks('name="sky_scale"'))),
     Cause("luxcore twosided", "mitsuba-[03]*", "sky below the horizon: black in Mitsuba's sunsky",
@@ -794,14 +796,15 @@ RULED_OUT: list = [
              "coat's F0 Ks x 0.04 without index 27.46, kd x1.2 27.76, the plastics as matte Kd 27.37; "
              "LuxCore's own seed floor there is 27.12"),
     RuledOut("luxcore twosided", "mitsuba-3",
-             "the sky's units and the area light (mitsuba-writer): a white plane under the written sunsky "
-             "has LuxCore sky2's luminance (irradiance 2.95 vs 2.97; Mitsuba's zenith sky is redder: R 1.80 "
-             "vs 0.87); the scene with the sky removed renders x1.005-1.012 of LuxCore's; with the light "
-             "removed Mitsuba is x1.6-2.0 on the visible surfaces (64x48, 32 spp): not explained by either"),
+             "the sky's units and the area light (mitsuba-writer): with the light removed, the checker "
+             "floor (rows 20-36) under the written sunsky is x0.93-0.97 of LuxCore's sky2 (64x48, 64 spp); "
+             "with the sky removed the scene renders x1.005-1.012 of LuxCore's. (An earlier LuxCore "
+             "'plane' test of this helper had a PLY with no face: its numbers were sky2's ground seen by "
+             "the camera, and are withdrawn.)"),
     RuledOut("luxcore twosided", "mitsuba-3",
-             "the light panel as an occluder of the sky (mitsuba-writer): with the panel removed from both "
-             "files the sky-lit ratio stays x1.64-1.99; the nearest floor rows match in green and blue "
-             "(x0.91, x1.06; red x1.49, Mitsuba's redder zenith sky): the excess is in the far half"),
+             "the light panel as an occluder of the sky (mitsuba-writer): removed from both files, the "
+             "sky-lit renders keep their ratio (measured with a sky_scale later found 2.6x too high, so "
+             "only the unchanged ratio is kept as a finding)"),
     RuledOut("luxcore alloy", "blender",
              "Cycles' own noise (seed-to-seed 36.94 dB; the imported.blend with the metal at roughness "
              "0.562 rendered at 8x the spp: 27.73 dB aligned, against 27.53 at 64 spp) and the red matte "

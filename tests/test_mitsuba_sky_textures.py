@@ -58,7 +58,7 @@ def test_mitsuba3_sky_zenith_is_local_z_so_an_upright_sky_gets_a_to_world(tmp_pa
 
 def test_luxcore_sky_scaled_to_luxcore_units(tmp_path):
     """A LuxCore sky2 (gain 0.5) as Mitsuba 3 sunsky: sky_scale = the measured ratio x gain, and the
-    rendered irradiance matches LUXCORE_SKY2_HORIZONTAL x gain to the tables' interpolation."""
+    rendered irradiance matches LuxCore sky2's (Preetham x luxcore_sky2_scale) x gain."""
     mi = _mi()
     zen = 30.0
     d = (math.sin(math.radians(zen)), 0.0, math.cos(math.radians(zen)))
@@ -73,13 +73,15 @@ def test_luxcore_sky_scaled_to_luxcore_units(tmp_path):
         float(em.split('name="sky_scale" value="')[1].split('"')[0]) - 0.5 * k_sky) < 1e-6 * k_sky
     assert any("LuxCore units" in w.message for w in r.warnings)
     e = math.pi * luminance(_plane_radiance(mi, em))
-    assert e == pytest.approx(0.5 * luminance(skyf.LUXCORE_SKY2_HORIZONTAL[0, 1]), rel=0.05)
+    lux = skyf.preetham_horizontal_irradiance(2.0, zen) * np.asarray(skyf.luxcore_sky2_scale(2.0, zen))
+    assert e == pytest.approx(0.5 * luminance(lux), rel=0.05)
 
 
 def test_scales_formula_is_the_tables_luminance_ratio_on_the_grid():
     k_sun, k_sky = skyf.mitsuba3_sunsky_scales_for_luxcore(3.0, 45.0)
     assert k_sun == pytest.approx(luminance(skyf.LUXCORE_SUN[1, 2]) / luminance(skyf.MITSUBA3_SUN[1, 2]))
-    assert k_sky == pytest.approx(luminance(skyf.LUXCORE_SKY2_HORIZONTAL[1, 2]) / luminance(skyf.MITSUBA3_SKY[1, 2]))
+    lux = skyf.preetham_horizontal_irradiance(3.0, 45.0) * np.asarray(skyf.luxcore_sky2_scale(3.0, 45.0))
+    assert k_sky == pytest.approx(luminance(lux) / luminance(skyf.MITSUBA3_SKY[1, 2]))
 
 
 def test_06_sky_is_sunsky_without_sun_and_loads_in_mitsuba3(tmp_path):

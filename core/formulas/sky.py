@@ -224,23 +224,6 @@ MITSUBA3_SKY = np.array([
 ])
 
 
-#: LuxCore 2.11.2 ``sky2`` alone (gain 1, default ground), [turbidity][sun zenith angle] on the same
-#: grid: horizontal irradiance pi x the radiance of a white matte plane facing up (4x4 px, 64 spp,
-#: one thread), measured on this machine.  Kept as rendered, negative channels included (sky2
-#: with the sun at the exact zenith renders a red deficit for T >= 4, and near the horizon).
-#: It is ~3.4x ``preetham_horizontal_irradiance`` x ``luxcore_sky2_scale`` (T 2, zenith 12.3 deg:
-#: 41.8e3 against 12.2e3 in luminance; a second measurement, lux1 fullcornell's sky2 at gain 0.5,
-#: agrees): the Preetham-based table does not reproduce sky2's absolute level.
-LUXCORE_SKY2_HORIZONTAL = np.array([
-    [[9822, 44220, 60871], [33261, 43812, 45480], [30596, 38436, 36541], [23514, 29663, 26861], [18845, 22650, 18491], [14522, 14126, 6872], [11124, 7846, 1238], [7767, 2947, -554]],
-    [[15540, 33608, 68922], [32330, 39759, 42531], [28904, 34881, 32491], [21347, 25439, 23128], [16562, 17951, 15247], [12484, 9900, 5115], [9524, 4947, 687], [5918, 1603, -551]],
-    [[-1706, 30324, 57615], [27572, 33002, 40006], [27321, 29150, 30358], [19922, 20894, 19387], [14258, 13818, 11073], [9948, 6447, 2771], [7119, 2754, -66], [3848, 694, -494]],
-    [[-18750, 9804, 55536], [21026, 20584, 33842], [22749, 19673, 23255], [16802, 14467, 12495], [11433, 9131, 5238], [6016, 3209, 176], [3370, 881, -577], [1933, 102, -355]],
-    [[-7773, 9913, 20797], [9847, 11018, 24407], [15290, 14237, 17894], [15301, 13110, 8653], [10827, 8147, 2772], [3848, 2080, -184], [1908, 466, -379], [855, 26, -238]],
-    [[-4476, 10872, 18184], [15589, 16651, 17021], [18633, 17376, 14217], [14988, 12123, 6289], [8405, 5240, 1290], [978, -210, -241], [-543, -664, -390], [-624, -464, -346]],
-], dtype=np.float64)
-
-
 def preetham_horizontal_irradiance(turbidity: float, zenith_deg: float, height: int = 128) -> np.ndarray:
     """RGB irradiance on a horizontal plane under ``preetham_sky_latlong`` (sun in the x-z
     plane): sum over texels of L cos(theta) dOmega, dOmega = (2 pi / W)(pi / H) sin(theta).
@@ -258,18 +241,20 @@ def mitsuba3_sunsky_scales_for_luxcore(turbidity: float, zenith_deg: float) -> t
     (a LuxCore sun of gain 1; LuxCore ``sky2`` of gain 1) at this turbidity and sun zenith angle.
 
     Formula: sun_scale = Y(``luxcore_sun_irradiance``) / Y(``MITSUBA3_SUN``), sky_scale =
-    Y(``LUXCORE_SKY2_HORIZONTAL``) / Y(``MITSUBA3_SKY``), Y the luminance (``lights.luminance``),
-    every table bilinear on the common grid.  Mitsuba's scales are one float each: the colours
-    of the models differ (LuxCore's sun is Preetham's, bluer than Mitsuba's Hosek-Wilkie sun:
-    1.3x in blue at the zenith, more near the horizon; sky2 at the exact zenith is redder) and
-    are not carried.  Range: sun 5e4-7.6e4 above 30 deg of elevation; sky 1.5e5-1.8e5 at T 2,
-    less for hazier skies.  Domain T in [2, 10], zenith in [0, 85] deg (clamped; Mitsuba's sun
-    is ~0 below 2 deg of elevation).  Error: the tables' noise (~1%) and their interpolation."""
+    Y(``preetham_horizontal_irradiance`` x ``luxcore_sky2_scale``) / Y(``MITSUBA3_SKY``), Y the
+    luminance (``lights.luminance``), the tables bilinear on their common grid.  Check: a white
+    6x6 floor under LuxCore 2.11.2 sky2 alone (T 2.2, zenith sun, gain 8e-5; 256 spp) has a
+    luminance irradiance of 14.21e3 per unit gain, the formula's sky part 14.26e3.  Mitsuba's
+    scales are one float each: the colours of the models differ (LuxCore's sun is Preetham's,
+    bluer than Mitsuba's Hosek-Wilkie sun: 1.3x in blue at the zenith, more near the horizon;
+    Mitsuba's zenith sky is redder: R 2x) and are not carried.  Range: sun 5e4-7.6e4 above 30 deg
+    of elevation; sky ~5e4-7e4.  Domain T in [2, 10], zenith in [0, 85] deg (clamped; Mitsuba's
+    sun is ~0 below 2 deg of elevation).  Error: the tables' noise (~1%) and interpolation."""
     from .lights import luminance
     zen = float(np.clip(zenith_deg, 0.0, 85.0))
-    mi_sun = _bilinear(MITSUBA3_SUN, turbidity, zen, LUXCORE_SUN_ZENITH_DEG)
-    mi_sky = _bilinear(MITSUBA3_SKY, turbidity, zen, LUXCORE_SUN_ZENITH_DEG)
-    lux_sun = np.asarray(luxcore_sun_irradiance(turbidity, zen))
-    lux_sky = _bilinear(LUXCORE_SKY2_HORIZONTAL, turbidity, zen, LUXCORE_SUN_ZENITH_DEG)
-    return (luminance(lux_sun) / luminance(mi_sun),
-            max(luminance(lux_sky), 0.0) / luminance(mi_sky))
+    tb = float(np.clip(turbidity, LUXCORE_SUN_TURBIDITY[0], LUXCORE_SUN_TURBIDITY[-1]))
+    mi_sun = _bilinear(MITSUBA3_SUN, tb, zen, LUXCORE_SUN_ZENITH_DEG)
+    mi_sky = _bilinear(MITSUBA3_SKY, tb, zen, LUXCORE_SUN_ZENITH_DEG)
+    lux_sun = np.asarray(luxcore_sun_irradiance(tb, zen))
+    lux_sky = preetham_horizontal_irradiance(tb, zen) * np.asarray(luxcore_sky2_scale(tb, zen))
+    return luminance(lux_sun) / luminance(mi_sun), luminance(lux_sky) / luminance(mi_sky)
