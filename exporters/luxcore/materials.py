@@ -60,6 +60,11 @@ def write_material(sink: Sink, scene, mat, out_name: str, report, emission=None,
         if w.kind == "normal_map" and "normal" in w.params:
             sink.set(prefix + "normaltex", color(w.params["normal"], sink, out_name + "_normal", "unbounded"))
     src = mat.source if (mat.source is not None and mat.source.format == "luxcore") else None
+    smooth = near_smooth_dielectric(mat, "luxcore")
+    if smooth is not None:
+        report.warn("approximated-material", f"{mat.name!r}: rough dielectric of alpha <= {SMOOTH_ALPHA:g} "
+                    "written as LuxCore glass (its roughglass renders such a lobe dark)")
+        mat = smooth
     grey = _grey_specular_factor(mat)
     if grey is not None and not wrappers and emission is None and not any(media) and lux_type(mat) == "metal2":
         _scaled_conductor(sink, scene, mat, grey, out_name, report)
@@ -88,6 +93,25 @@ def write_material(sink: Sink, scene, mat, out_name: str, report, emission=None,
         sink.set(prefix + "volume.interior", '"' + sink.name("volume", media[0]) + '"')
     if media[1]:
         sink.set(prefix + "volume.exterior", '"' + sink.name("volume", media[1]) + '"')
+
+
+#: a rough dielectric this smooth (alpha, a lobe of ~0.06 degrees) is written as plain glass
+SMOOTH_ALPHA = 1e-3
+
+
+def near_smooth_dielectric(mat, fmt: str):
+    """A plain ``dielectric`` copy of a ``rough_dielectric`` from another format whose constant
+    alphas are <= SMOOTH_ALPHA, else None.  Measured: matpreview (mitsuba 0.5)'s water sphere
+    (Beckmann alpha 1e-4) as LuxCore roughglass renders 21.53 dB against Mitsuba 3 (64x48,
+    LuxCore at 1024 spp, threads=1; mean x0.975), as glass 27.81 (x1.006); roughglass at
+    u 1e-3 and 1e-2 gives 21.62 and 21.49: LuxCore's roughglass, not the roughness mapping."""
+    if mat.kind != "rough_dielectric" or (mat.source is not None and mat.source.format == fmt):
+        return None
+    au, av = mat.params.get("alpha_u", 0.1), mat.params.get("alpha_v", mat.params.get("alpha_u", 0.1))
+    if isinstance(au, TextureRef) or isinstance(av, TextureRef) or max(float(au), float(av)) > SMOOTH_ALPHA:
+        return None
+    p = {k: v for k, v in mat.params.items() if k not in ("alpha_u", "alpha_v", "distribution")}
+    return Material(mat.name, "dielectric", p, list(mat.children), mat.source)
 
 
 def _grey_specular_factor(mat):

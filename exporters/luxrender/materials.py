@@ -56,6 +56,12 @@ def write_material(out: Out, scene, mat, name: str, report) -> None:
         elif w.kind == "normal_map":
             report.warn("unsupported-feature", f"normal map of {name!r} dropped (LuxRender 1.x has bump maps only)")
     src = mat.source if (mat.source is not None and mat.source.format == "luxrender") else None
+    from ..luxcore.materials import SMOOTH_ALPHA, near_smooth_dielectric
+    smooth = near_smooth_dielectric(mat, "luxrender")
+    if smooth is not None:     # as the LuxCore writer (ParseLXS renders roughglass with LuxCore's)
+        report.warn("approximated-material", f"{mat.name!r}: rough dielectric of alpha <= {SMOOTH_ALPHA:g} "
+                    "written as LuxRender glass")
+        mat = smooth
     if is_read_shinymetal(scene, mat):
         # the mix of two conductors the reader made of a shinymetal: the statement itself
         out.add(f'MakeNamedMaterial "{name}" ' + " ".join([string("type", "shinymetal")] + items
