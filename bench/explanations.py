@@ -694,6 +694,24 @@ CAUSES: list = [
               "blender-view entry for luxcore twosided says.",
           partial=True, when=all_of(warned("substrate 'material_18' read as coated_diffuse"),
                                     output_has('<ref name="specular_reflectance" id="Ks-map-green"/>'))),
+    # Lux helper (session 3), continued
+    Cause("matpreview (mitsuba 0.5)", "lux*", "LuxCore's roughglass for a nearly smooth dielectric",
+          "the material sphere is Mitsuba's roughdielectric of Beckmann alpha 1e-4 (water, 1.33); "
+          "written as LuxCore roughglass it renders dark and blotchy (LuxCore's roughglass, not the "
+          "roughness: u 1e-3 and 1e-2 render the same). Now written as plain glass below alpha 1e-3.",
+          "64x48, LuxCore at 1024 spp (threads=1) against Mitsuba 3 at 64 spp (floor 25.51): LuxCore "
+          "21.53 -> 27.80 dB (mean x0.975 -> x1.007), .lxs 21.36 -> 27.78 (x1.111 -> x1.007); "
+          "roughglass u 1e-3 21.62, 1e-2 21.49. At 64 spp LuxCore's own seed floor is 16.88 there.",
+          fix="exporters/luxcore/materials.py near_smooth_dielectric (done, both Lux writers).",
+          when=output_has("roughglass")),
+    Cause(("mitsuba-cbox (mitsuba 0.5)", "matpreview (mitsuba3)"), "luxrender",
+          "LuxCore's own noise (ParseLXS renders with LuxCore)",
+          "the .lxs render has the source's brightness; its error is LuxCore's sampling noise, above "
+          "Mitsuba's floor.",
+          "64 px, 64 spp, threads=1: mitsuba-cbox (mitsuba 0.5) 34.91 dB from the source, mean x1.002, "
+          "the .lxs render's seed floor 33.18 (Mitsuba 39.78; noise alone predicts 35.3); matpreview "
+          "(mitsuba3) 27.31, x1.036, floor 26.49 (Mitsuba 30.67; predicted 28.0).",
+          kind="renderer", when=all_of(ratio_between(0.96, 1.04), short_above(1.0))),
 ]
 
 
