@@ -158,3 +158,25 @@ def test_image_channel_is_warned(tmp_path):
     r = Report()
     writer.write(s, str(tmp_path / "s.xml"), r, {"target": "mitsuba-3"})
     assert any("channel 'alpha' not selectable" in w.message for w in r.warnings)
+
+
+def test_mitsuba3_sunsky_without_to_world_keeps_mitsubas_frame(tmp_path):
+    """A Mitsuba 3 sunsky without to_world has its zenith on Mitsuba's world +Z (Blender -Y), not
+    on the scene's up axis: the canonical sky carries that frame, and a Mitsuba 3 export gives it back."""
+    import numpy as np
+    from pbr_bridge.core.formulas import frames
+    from pbr_bridge.core.report import Report
+    from pbr_bridge.importers.mitsuba import reader
+    from pbr_bridge.exporters.mitsuba import writer
+    src = tmp_path / "sky.xml"
+    src.write_text('<scene version="3.0.0"><emitter type="sunsky"><float name="turbidity" value="4"/>'
+                   '</emitter></scene>')
+    s = reader.read(str(src), Report(), {})
+    m = np.array(s.world.params["matrix"]).reshape(4, 4)
+    assert np.allclose(m, frames.object_to_blender(np.eye(4)))
+    assert np.allclose(m[:3, 2], frames.point_to_blender([0, 0, 1]))
+    out = tmp_path / "out" / "sky.xml"
+    out.parent.mkdir()
+    writer.write(s, str(out), Report(), {"target": "mitsuba-3"})
+    s2 = reader.read(str(out), Report(), {})
+    assert np.allclose(np.array(s2.world.params["matrix"]).reshape(4, 4), m)

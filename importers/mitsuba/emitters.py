@@ -99,7 +99,11 @@ def convert(obj, ctx) -> None:
                 params[k] = obj.value(k)
         if obj.has("sun_direction"):
             params["sun_direction"] = tuple(frames.point_to_blender(obj.value("sun_direction")))
-        if obj.has("to_world") and not np.allclose(frames.object_to_blender(m), np.eye(4), rtol=0, atol=1e-12):
+        # Mitsuba 3's sunsky has its zenith on its local +Z (measured by the Mitsuba writer's
+        # helper: without a to_world a zenith sun lies on the horizon of a Y-up scene), so even
+        # a sky without to_world has a frame in Blender's: the Mitsuba world's own axes.
+        if (obj.has("to_world") or (ctx.fmt == "mitsuba-3" and t in ("sunsky", "sky"))) and \
+                not np.allclose(frames.object_to_blender(m), np.eye(4), rtol=0, atol=1e-12):
             # (the Mitsuba writer gives every Mitsuba 3 sky the to_world of Blender's frame, whose
             # zenith is the sky's local +Z: that identity in Blender's frame is no parameter)
             params["matrix"] = tuple(np.round(frames.object_to_blender(m), 12).ravel())
