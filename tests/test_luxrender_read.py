@@ -43,6 +43,16 @@ def test_every_lxs_reads_with_named_warnings_or_a_located_missing_file_error(rel
     assert all(w.code in WARNING_CODES for w in report.warnings)
 
 
+@pytest.mark.parametrize("rel", sorted(EXPECTED_ERRORS))
+def test_files_missing_from_the_snapshot_are_skipped_when_asked(rel):
+    """skip_missing (cli --skip-missing): the missing Include or PLY is a located warning naming
+    it, and the rest of the scene is read."""
+    scene, report = read(scene_path(rel), skip_missing=True)
+    named = [w for w in report.warnings if w.code == "missing-file" and EXPECTED_ERRORS[rel] in w.message]
+    assert named and all(w.location is not None and w.location.line > 0 for w in named)
+    assert scene.camera is not None
+
+
 @pytest.mark.parametrize("rel", READABLE)
 def test_lxs_read_write_read_gives_the_same_dump(rel, tmp_path):
     s1, _ = read(scene_path(rel))

@@ -38,7 +38,10 @@ class Tokens:
         return self.sources[tok[2]].location(tok[3])
 
 
-def tokenize(path: str, main_dir: str, search_paths=(), stream=None, stack=(), where=None) -> Tokens:
+def tokenize(path: str, main_dir: str, search_paths=(), stream=None, stack=(), where=None,
+             missing: list | None = None) -> Tokens:
+    """Tokens of ``path`` with its Includes spliced in. With a ``missing`` list, an Include whose
+    file is absent is skipped and recorded there as (path, location) instead of stopping."""
     stream = stream or Tokens()
     real = os.path.realpath(path)
     if real in stack:
@@ -46,6 +49,9 @@ def tokenize(path: str, main_dir: str, search_paths=(), stream=None, stack=(), w
     if len(stack) >= MAX_INCLUDE_DEPTH:
         raise ConversionError(f"includes nested deeper than {MAX_INCLUDE_DEPTH}", where)
     if not os.path.exists(path):
+        if missing is not None and stack:
+            missing.append((path, where))
+            return stream
         raise ConversionError(f"included file not found: {path} (LuxRender resolves Include from the "
                               "main .lxs folder)", where)
     src = Source(path, _read_text(path, where))
@@ -59,7 +65,7 @@ def tokenize(path: str, main_dir: str, search_paths=(), stream=None, stack=(), w
             if i + 1 >= n or toks[i + 1][0] != STRING:
                 raise ConversionError("Include needs a quoted file name", src.location(t[3]))
             inc = resolve(toks[i + 1][1], main_dir, search_paths)
-            tokenize(inc, main_dir, search_paths, stream, stack + (real,), src.location(t[3]))
+            tokenize(inc, main_dir, search_paths, stream, stack + (real,), src.location(t[3]), missing)
             i += 2
             continue
         stream.tokens.append(t)

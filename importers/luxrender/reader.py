@@ -85,7 +85,14 @@ def read(path: str, report, options: dict) -> Scene:
     options = options or {}
     main_dir = os.path.dirname(os.path.abspath(path))
     search = options.get("search_paths") or []
-    stream = lexer.tokenize(os.path.abspath(path), main_dir, search)
+    # the user's choice to go on past files missing from a scene (cli --skip-missing): a missing
+    # Include or mesh file is then a located warning and what it held is left out
+    skip = bool(options.get("skip_missing") or options.get("skip_missing_meshes"))
+    missing = [] if skip else None
+    stream = lexer.tokenize(os.path.abspath(path), main_dir, search, missing=missing)
+    for mpath, where in missing or ():
+        report.warn("missing-file", f"included file not found: {mpath}; what it holds was left out "
+                    "(skip_missing)", where)
     scene = Scene(source_path=os.path.abspath(path), source_format="luxrender")
     scene.render.width, scene.render.height = 640, 480     # LuxRender film defaults
 
@@ -184,7 +191,13 @@ def read(path: str, report, options: dict) -> Scene:
                             st.location)
                 scene.passthrough.append(V.record(st, a[0], prm))
                 continue
-            obj = shapes.make_object(st, a[0], prm, state, scene, resolve, report)
+            try:
+                obj = shapes.make_object(st, a[0], prm, state, scene, resolve, report)
+            except ConversionError as e:
+                if not (skip and "not found" in e.message):
+                    raise
+                report.warn("missing-file", f"{e.message}; the shape was skipped (skip_missing)", e.location)
+                continue
             if obj is not None:
                 (group.objects if group is not None else scene.objects).append(obj)
         elif d == "ObjectBegin":
