@@ -7,7 +7,9 @@ plymesh". So the copy (1) inlines every ``Include``/``Import`` (paths relative t
 folder, as pbrt-v3 resolves them), (2) makes every relative ``"string ..."`` value that names an
 existing file absolute, (2b) gives rs_pbrt every ``"spectrum ..."`` value as a ``.spd`` file
 named relative to its working folder (``spectra_to_files``: rs_pbrt 0.9.12 ignores inline
-wavelength-value lists and finds .spd files only by a name relative to its working folder), (3) inserts, just before ``WorldBegin``, a ``Film`` statement carrying
+wavelength-value lists and finds .spd files only by a name relative to its working folder),
+(2c) gives rs_pbrt every EXR/PFM/PNG/TGA light map as a Radiance ``.hdr`` copy
+(``envmaps_to_hdr``: rs_pbrt 0.9.12 reads no other light image), (3) inserts, just before ``WorldBegin``, a ``Film`` statement carrying
 the original film's parameters with the resolution replaced (a later Film replaces an earlier
 one in pbrt-v3) and optionally a ``Sampler``. Tokens are pbrt's: quoted strings, brackets,
 numbers and identifiers; comments are dropped.
@@ -101,6 +103,32 @@ def spectra_to_files(tokens, folder):
                 f.write("\n".join(f"{values[n]:g} {values[n + 1]:g}" for n in range(0, len(values), 2)) + "\n")
         out.append(f'"{name}"')
         i = j
+    return out
+
+
+def envmaps_to_hdr(tokens, folder):
+    """Every ``LightSource`` ``"string mapname"`` naming an EXR, PFM, PNG or TGA file ->
+    the same image re-encoded as Radiance ``.hdr`` in ``folder`` (absolute name): rs_pbrt 0.9.12
+    reads light maps only as .hdr and renders any other map as the constant ``L``
+    (``radiance_hdr.py``). The image files themselves are never touched; a name that is not an
+    existing file of those kinds stays as it is."""
+    import radiance_hdr
+    out, done, statement = list(tokens), {}, None
+    for i, t in enumerate(out):
+        if is_keyword(t):
+            statement = t
+            continue
+        if statement != "LightSource" or t != '"string mapname"':
+            continue
+        j = i + 2 if i + 1 < len(out) and out[i + 1] == "[" else i + 1
+        if j >= len(out) or not out[j].startswith('"'):
+            continue
+        src = out[j].strip('"')
+        if not src.lower().endswith(radiance_hdr.MAP_SUFFIXES) or not os.path.isfile(src):
+            continue
+        if src not in done:
+            done[src] = radiance_hdr.to_hdr(src, os.path.join(folder, f"_env_{len(done) + 1}.hdr"))
+        out[j] = '"' + os.path.abspath(done[src]) + '"'
     return out
 
 
