@@ -522,3 +522,26 @@ def shinymetal_lobes(ks, kr):
     g = np.minimum(ks3 / (1.0 - a), 1.0) if a < 1 else np.zeros(3)
     s = np.minimum(kr3 / a, 1.0) if a > 0 else np.zeros(3)
     return a, g, s
+
+
+def schlick_coat_from_f0(ks):
+    """A Lux coat given by its Schlick reflectance at normal incidence -> a dielectric coat.
+
+    Fact: LuxCore's glossy2 (a port of LuxRender 1.x glossy, src/slg/materials/glossy2.cpp)
+    scales ``ks`` by ``((i - 1)/(i + 1))^2`` only when ``index`` i > 0; otherwise ``ks``
+    itself is the coat's F0 in Schlick's ``F = ks + (1 - ks)(1 - cos)^5`` (clamped to
+    [0, 1]).  The canonical coat is a dielectric of IOR n (F0 = ((n-1)/(n+1))^2) times a
+    specular tint.  One scalar F0 is needed: the largest channel ``s = max(ks)``, so that
+    ``tint = ks / s`` stays in [0, 1] (a physical factor) and ``R0(n) * tint = ks`` in
+    every channel at normal incidence (exact); ``n = ior_from_r0(s)``.
+    Error: with a coloured ks the grazing reflectance of a channel tends to its tint,
+    where LuxCore's Schlick tends to 1 in every channel; Schlick's curve itself differs
+    from the dielectric Fresnel curve of the same F0 by < 0.1 absolute for n <= 6.
+    Domain: ks in [0, 1] per channel (clamped, as LuxCore does); ks = 0 -> n = 1.
+    Returns ``(ior, tint or None (grey ks), spread = max - min of ks)``."""
+    rgb = np.clip(np.broadcast_to(np.asarray(ks, dtype=np.float64), (3,)), 0.0, 1.0)
+    s = float(rgb.max())
+    ior = float(ior_from_r0(s))
+    spread = float(s - rgb.min())
+    tint = None if spread <= 1e-12 or s <= 0.0 else tuple(float(x) for x in rgb / s)
+    return ior, tint, spread

@@ -168,6 +168,10 @@ def _canonical(sink, scene, mat, prefix, out_name, report):
     for name, cdef in MATERIAL_PARAMS.get(mat.kind, {}).items():
         if name not in p and cdef is not None and name in lux_def and lux_def[name] != cdef:
             p[name] = cdef
+    if t == "glossy2" and _coat_from_recorded_ks(mat):
+        # the coat the reader derived from the recorded ks (its F0): the record writes ks back
+        p.pop("int_ior", None)
+        p.pop("specular_reflectance", None)
     keymap = {}
     for key, canon in rmat.SIMPLE.get(t, ("", {}, {}))[1].items():
         keymap.setdefault(canon, key)
@@ -200,6 +204,28 @@ def _canonical(sink, scene, mat, prefix, out_name, report):
         sink.set(prefix + key, '"' + sink.name("material", child) + '"')
     if t == "glossy2" and "coat_albedo" in p:
         sink.set(prefix + "ka", color(p["coat_albedo"], sink, out_name))
+
+
+def _coat_from_recorded_ks(mat) -> bool:
+    """A LuxCore glossy2 read without a positive ``index`` whose canonical coat is still the
+    one its recorded ``ks`` (default 0.5) gives (importers/luxcore/materials.py _glossy2_coat)."""
+    src = mat.source
+    if src is None or src.format != "luxcore" or src.type != "glossy2":
+        return False
+    def number(key, default):
+        if key not in src.params:
+            return default
+        vals = src.params[key].value
+        try:
+            nums = tuple(float(v) for v in vals)
+        except (TypeError, ValueError):
+            return None         # a texture name
+        return nums[0] if len(nums) == 1 else nums
+    index = number("index", 0.0)
+    if not isinstance(index, float) or index > 0.0:
+        return False
+    ks = number("ks", rmat.GLOSSY2_KS)
+    return ks is not None and rmat.coat_from_ks_matches(mat.params, ks)
 
 
 def _metal2(sink, scene, mat, p, prefix, out_name, report):

@@ -114,6 +114,24 @@ def _keys(items) -> set:
     return {it.split('"', 2)[1].split()[1] for it in items}
 
 
+def _coat_from_recorded_ks(scene, mat) -> bool:
+    """A LuxRender glossy / substrate / plastic read without a positive ``index`` whose canonical
+    coat is still the one its recorded Ks (default 0.5) gives (importers/luxrender/materials.py
+    _glossy_coat)."""
+    src = mat.source
+    if src is None or src.format != "luxrender" or src.type not in rmat.GLOSSY:
+        return False
+    from ...importers.luxcore import materials as lcmat
+    from ...importers.luxrender import values as V
+
+    def recorded(key, default):
+        return rmat._constant(V.value(src.params[key]), scene) if key in src.params else default
+    index = recorded("index", 0.0)
+    if not isinstance(index, float) or index > 0.0:
+        return False
+    return lcmat.coat_from_ks_matches(mat.params, recorded("Ks", (0.5, 0.5, 0.5)))
+
+
 def _canonical(out, scene, mat, t, name, report) -> list:
     p = dict(mat.params)
     items = []
@@ -133,6 +151,10 @@ def _canonical(out, scene, mat, t, name, report) -> list:
         if cname not in p and cdef is not None and cname in LUX_DEFAULTS.get(t, {}) \
                 and LUX_DEFAULTS[t][cname] != cdef:
             p[cname] = cdef
+    if t in rmat.GLOSSY and _coat_from_recorded_ks(scene, mat):
+        # the coat the reader derived from the recorded Ks (its F0): the record writes Ks back
+        p.pop("int_ior", None)
+        p.pop("specular_reflectance", None)
     keymap = {}
     for key, canon in rmat.SIMPLE.get(t, ("", {}, {}))[1].items():
         keymap.setdefault(canon, key)

@@ -96,6 +96,8 @@ def read_materials(groups: dict, textures_raw: dict, scene, report, resolver=Non
             else:   # LuxCore u is alpha itself, so a roughness texture is an alpha texture
                 params["alpha_u"], params["alpha_v"] = u, v
             params["distribution"] = "ggx"
+        if mtype == "glossy2":
+            _glossy2_coat(name, props, params, used, report, loc)
         if mtype == "metal2":
             _metal2(name, props, params, used, textures_raw, consumed_textures, report, resolver)
         for key in CHILD_KEYS.get(mtype, OTHER_CHILD_KEYS if kind == "passthrough" else ()):
@@ -156,6 +158,63 @@ def read_materials(groups: dict, textures_raw: dict, scene, report, resolver=Non
             scene.materials[name] = top
         extras[name] = (emission, interior, exterior)
     return extras, consumed_textures
+
+
+#: glossy2's ks when absent (LuxCore SDL reference: ks 0.5)
+GLOSSY2_KS = 0.5
+
+
+def _glossy2_coat(name, props, params, used, report, loc):
+    """glossy2 without a positive ``index``: ``ks`` is the coat's F0, read as the canonical coat's
+    IOR (and a tint for a coloured ks); ``ks`` stays in the source record, so the LuxCore writer
+    writes it back unchanged (``coat_from_ks_matches``)."""
+    index = common.value(props["index"]) if "index" in props else 0.0
+    if isinstance(index, float) and index > 0.0:
+        return          # ks tints the F0 of ``index``: ks -> specular_reflectance, index -> int_ior
+    ks = common.value(props["ks"]) if "ks" in props else GLOSSY2_KS
+    if not coat_from_ks(name, ks, params, report, loc, "LuxCore glossy2"):
+        return          # a textured ks stays the tint of the canonical coat (warned)
+    used.discard("ks")
+    used.discard("index")       # index 0 (LuxCore's default: off) is written back as read
+
+
+def coat_from_ks(name, ks, params, report, loc, what) -> bool:
+    """Set ``int_ior`` (and ``specular_reflectance`` for a coloured ks) of a Lux coat whose
+    F0 is ``ks`` (formulas.fresnel.schlick_coat_from_f0); False (params untouched, warned)
+    for a textured ks.  Shared by the LuxCore and LuxRender readers."""
+    if isinstance(ks, TextureRef):
+        if report is not None:
+            report.warn("approximated-material", f"{what} {name!r}: textured ks {ks.name!r} is the coat's "
+                        "normal-incidence reflectance; read as the tint of the canonical coat's IOR", loc)
+        return False
+    ior, tint, spread = fresnel_f.schlick_coat_from_f0(ks)
+    params["int_ior"] = ior
+    if tint is None:
+        params.pop("specular_reflectance", None)
+    else:
+        params["specular_reflectance"] = tint
+        if report is not None:
+            report.warn("approximated-material", f"{what} {name!r}: coloured ks {tuple(ks)} read as a coat of "
+                        f"IOR {ior:.4g} (F0 {max(ks):.4g}, the largest channel) tinted {tint} (ks spread "
+                        f"{spread:.3g}); the grazing reflectance tends to the tint, not 1", loc)
+    return True
+
+
+def coat_from_ks_matches(params, ks) -> bool:
+    """The writers' test: ``params`` still carry the coat the reader derived from ``ks`` (so
+    the recorded ks, not int_ior/specular_reflectance, is written back)."""
+    if isinstance(ks, TextureRef) or "int_ior" not in params:
+        return False
+    probe = {}
+    coat_from_ks("", ks, probe, None, None, "")
+    if not isinstance(params["int_ior"], float) or abs(params["int_ior"] - probe["int_ior"]) > 1e-9 * probe["int_ior"]:
+        return False
+    sr = params.get("specular_reflectance")
+    if "specular_reflectance" not in probe:
+        return sr is None
+    return sr is not None and not isinstance(sr, TextureRef) and \
+        all(abs(float(a) - b) < 1e-9 for a, b in zip(sr if isinstance(sr, tuple) else (sr,) * 3,
+                                                     probe["specular_reflectance"]))
 
 
 def _metal2(name, props, params, used, textures_raw, consumed, report, resolver=None):

@@ -12,6 +12,7 @@ from __future__ import annotations
 from ...core.formulas import fresnel as fresnel_f
 from ...core.formulas import roughness as rough_f
 from ...core.scene import Material, Spectrum, TextureRef
+from ..luxcore import materials as lcmat
 from ..luxcore.names import LUX_METAL_TO_PRESET
 from . import nk
 from . import values as V
@@ -116,6 +117,8 @@ def make_material(name: str, mtype: str, params: dict, st, scene, resolve, repor
             report.warn("approximated-material", f"shinymetal {name!r}: textured Ks {ks.name!r} has no "
                         "constant eta/k; kept only in the source record", st.location)
             used.discard("Ks")
+    elif mtype in GLOSSY:
+        _glossy_coat(name, mtype, params, p, used, scene, report, st)
     elif mtype == "metal2":
         if "fresnel" in params:
             used.add("fresnel")
@@ -129,6 +132,30 @@ def make_material(name: str, mtype: str, params: dict, st, scene, resolve, repor
     if mtype == "metal2" and "fresnel" in params:     # the texture's name, for the LuxRender writer
         mat.source.params["fresnel"] = params["fresnel"]
     return _finish(name, mat, params, scene)
+
+
+#: LuxRender's glossy family (Ks is the coat's F0 unless ``index`` > 0)
+GLOSSY = ("glossy", "glossy_lossy", "substrate", "plastic")
+
+
+def _glossy_coat(name, mtype, params, p, used, scene, report, st):
+    """glossy / substrate / plastic without a positive ``index``: Ks is the coat's reflectance
+    at normal incidence (LuxRender 1.x glossy, ported as LuxCore glossy2: ks is scaled by
+    ((i-1)/(i+1))^2 only for index i > 0; ParseLXS renders these as glossy2), read as the
+    canonical coat's IOR (luxcore materials.coat_from_ks); Ks stays in the source record so
+    the LuxRender writer writes it back unchanged.  Measured: lux1 fullcornell -> Mitsuba 3
+    with the green substrate's coat at IOR 5.83 (F0 0.5) instead of a tint on IOR 1.5:
+    14.55 -> 17.06 dB aligned (bench/explanations.py)."""
+    index = _constant(V.value(params["index"]), scene) if "index" in params else 0.0
+    if isinstance(index, float) and index > 0.0:
+        if "index" in params:
+            p["int_ior"] = index
+        return
+    ks = _constant(p.get("specular_reflectance", (0.5, 0.5, 0.5)), scene)
+    if not lcmat.coat_from_ks(name, ks, p, report, st.location, f"LuxRender {mtype}"):
+        return
+    used.discard("Ks")
+    used.discard("index")       # index 0 (off) written back as read
 
 
 #: suffixes of the two conductors a shinymetal is read as (the LuxRender writer folds them back)
