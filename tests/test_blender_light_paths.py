@@ -31,8 +31,8 @@ def test_mitsuba_unbounded_depth_is_every_kind(blender):
 def test_luxcore_cornell_caps(blender):
     pipeline.import_file(scene_path("luxcore", "scenes", "cornell", "cornell.cfg"))
     c = blender.context.scene.cycles
-    # total 5 (canonical: Cycles 4), diffuse/glossy 4 and specular 6 by default
-    assert (c.max_bounces, c.diffuse_bounces, c.glossy_bounces, c.transmission_bounces) == (4, 2, 2, 3)
+    # total 5 (canonical max_depth 5: Cycles 3), diffuse/glossy 4 and specular 6 by default
+    assert (c.max_bounces, c.diffuse_bounces, c.glossy_bounces, c.transmission_bounces) == (3, 2, 2, 3)
 
 
 def test_luxcore_old_maxdepth_sets_every_kind(blender):

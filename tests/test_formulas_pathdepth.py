@@ -26,3 +26,13 @@ def test_unbounded_depth_is_written_as_the_cap_with_a_warning(tmp_path, target, 
     text = "".join(open(f).read() for f in files if f.endswith((".pbrt", ".cfg", ".lxs")))
     assert needle.replace(" ", "") in text.replace(" ", "")
     assert any("unbounded path depth" in w.message for w in r.warnings)
+
+
+def test_luxcore_depth_counts_path_vertices():
+    """LuxCore depth d is the canonical max_depth d (its last vertex samples no light; measured on
+    luxcore cornell against pbrt and Cycles); 1 renders direct lighting as 2 does."""
+    assert [pathdepth.lux_depth_to_max_depth(d) for d in (1, 2, 3, 6)] == [2, 2, 3, 6]
+    assert [pathdepth.max_depth_to_lux_depth(m) for m in (0, 1, 2, 6)] == [1, 1, 2, 6]
+    assert pathdepth.max_depth_to_lux_depth(-1) == pathdepth.UNBOUNDED_BOUNCES
+    for d in range(2, 40):
+        assert pathdepth.max_depth_to_lux_depth(pathdepth.lux_depth_to_max_depth(d)) == d

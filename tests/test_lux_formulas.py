@@ -8,7 +8,7 @@ from pbr_bridge.core.formulas import spectra
 
 
 def test_path_depth_counts_bounces_plus_one():
-    assert [pathdepth.bounces_to_max_depth(b) for b in (0, 1, 6)] == [1, 2, 7]
+    assert [pathdepth.bounces_to_max_depth(b) for b in (0, 1, 6)] == [1, 2, 7]   # pbrt
     assert [pathdepth.max_depth_to_bounces(d) for d in (0, 1, 2, 7)] == [0, 0, 1, 6]
 
 

@@ -189,6 +189,8 @@ def test_mitsuba_twosided_reaches_luxrender_with_both_sides(tmp_path):
     pipeline.write_scene(scene, cfg, "luxcore", Report())
     text = open(lxs).read()
     assert '"string frontnamed" ["diffuse"] "string backnamed" ["diffuse"]' in text
-    a = render.render_file(lxs, "lxs", SIZE, SIZE, SPP, seed=1, **ONE)
-    b = render.render_file(cfg, "luxcore", SIZE, SIZE, SPP, seed=1, **ONE)
+    # two seeds each: the cornell box's small light makes a 64 spp mean swing by ~5% between
+    # seeds (LuxCore, one thread: 0.1128 vs 0.1181 for one file), more than this test's bound
+    a = sum(render.render_file(lxs, "lxs", SIZE, SIZE, SPP, seed=k, **ONE) for k in (1, 2)) / 2
+    b = sum(render.render_file(cfg, "luxcore", SIZE, SIZE, SPP, seed=k, **ONE) for k in (1, 2)) / 2
     assert _mean_rel(b, a) < 0.05 and _psnr(b, a) > 25

@@ -87,7 +87,7 @@ def test_include_and_mesh_paths_resolve_from_the_main_file_folder(tmp_path):
 
 def test_fullcornell_materials_frames_and_image_v_flip():
     s, r = read(scene_path("lux1-mandatory", "luxrender-1.x", "fullcornell-path.lxs"))
-    assert s.render.width == 600 and s.render.max_depth == 8      # maxdepth 7 bounces
+    assert s.render.width == 600 and s.render.max_depth == 7      # maxdepth 7, LuxCore's count (ParseLXS)
     assert s.world.kind == "sun_sky" and s.world.scale == 0.5
     assert np.allclose(s.world.params["sun_direction"],
                        frames.point_to_blender((-0.102797, 0.187277, 0.976914), "luxrender"))

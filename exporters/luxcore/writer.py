@@ -166,15 +166,18 @@ def _cfg(scene, scn_name, report) -> Sink:
             engine = "PATHCPU"
     s.set("renderengine.type", '"' + engine + '"')
     if r.max_depth is not None:
-        b = pathdepth.max_depth_to_bounces(r.max_depth)
+        b = pathdepth.max_depth_to_lux_depth(r.max_depth)
         if r.max_depth < 0:
             report.warn("unsupported-parameter", f"unbounded path depth written as LuxCore depth {b}")
+        elif r.max_depth < 2:
+            report.warn("unsupported-parameter", f"max depth {r.max_depth} (no direct lighting) has no "
+                        "LuxCore depth: written as 1, which renders direct lighting")
         s.set("path.pathdepth.total", str(b))
         if src is None:   # LuxCore caps diffuse/glossy at 4 by default: the canonical depth is total
             for k in ("diffuse", "glossy", "specular"):
                 s.set(f"path.pathdepth.{k}", str(b))
     if r.rr_depth is not None:
-        s.set("path.russianroulette.depth", str(pathdepth.max_depth_to_bounces(r.rr_depth)))
+        s.set("path.russianroulette.depth", str(pathdepth.max_depth_to_lux_depth(r.rr_depth)))
     if r.sampler:
         sampler = SAMPLERS.get(r.sampler.lower())
         if sampler is None:

@@ -201,8 +201,11 @@ def _render(out, scene, report):
             report.warn("unsupported-feature", f"integrator {r.integrator!r} written as LuxRender path")
             itype = "path"
         key = "eyedepth" if itype == "bidirectional" else "maxdepth"
-        items = [param("integer", key, str(pathdepth.max_depth_to_bounces(r.max_depth)))] \
+        items = [param("integer", key, str(pathdepth.max_depth_to_lux_depth(r.max_depth)))] \
             if r.max_depth is not None else []
+        if r.max_depth is not None and 0 <= r.max_depth < 2:
+            report.warn("unsupported-parameter", f"max depth {r.max_depth} (no direct lighting) has no "
+                        f"LuxRender {key}: written as 1, which renders direct lighting")
         if r.max_depth is not None and r.max_depth < 0:
             report.warn("unsupported-parameter", f"unbounded path depth written as LuxRender {key} "
                         f"{pathdepth.UNBOUNDED_BOUNCES}")

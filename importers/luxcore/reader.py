@@ -106,10 +106,10 @@ def _render_settings(scene, cfg, report):
     r.integrator = ENGINES.get(engine.upper(), engine.lower())
     r.integrator_params["engine"] = engine
     depth = get("path.pathdepth.total") or get("path.maxdepth")
-    r.max_depth = pathdepth.bounces_to_max_depth(int(common.number(depth))) if depth else \
-        pathdepth.bounces_to_max_depth(6)
+    r.max_depth = pathdepth.lux_depth_to_max_depth(int(common.number(depth))) if depth else \
+        pathdepth.lux_depth_to_max_depth(6)
     if get("path.russianroulette.depth"):
-        r.rr_depth = pathdepth.bounces_to_max_depth(int(common.number(get("path.russianroulette.depth"))))
+        r.rr_depth = pathdepth.lux_depth_to_max_depth(int(common.number(get("path.russianroulette.depth"))))
     r.sampler = common.text(get("sampler.type")).lower() if get("sampler.type") else "sobol"
     if get("batch.haltspp"):
         r.spp = int(common.number(get("batch.haltspp")))
@@ -148,7 +148,7 @@ def _depth_caps(r, cfg, report):
     kind: warn where a cap is below the total."""
     if r.max_depth is None or r.integrator != "path":     # the caps are the path engines' keys
         return
-    total = pathdepth.max_depth_to_bounces(r.max_depth)
+    total = pathdepth.max_depth_to_lux_depth(r.max_depth)
     caps = {}
     for kind, default in LUXCORE_DEPTH_CAPS.items():
         p = cfg.get(f"path.pathdepth.{kind}")

@@ -277,9 +277,9 @@ def _render(scene, st, rtype, prm):
         key = "eyedepth" if rtype == "bidirectional" else "maxdepth"
         default = {"path": 16, "bidirectional": 8, "directlighting": 5, "distributedpath": None}.get(rtype)
         if key in prm:
-            r.max_depth = pathdepth.bounces_to_max_depth(int(V.number(prm, key)))
+            r.max_depth = pathdepth.lux_depth_to_max_depth(int(V.number(prm, key)))
         elif default is not None:
-            r.max_depth = pathdepth.bounces_to_max_depth(default)
+            r.max_depth = pathdepth.lux_depth_to_max_depth(default)
         used = {key}
     elif st.directive == "Sampler":
         r.sampler = rtype
