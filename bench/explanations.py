@@ -268,8 +268,12 @@ CAUSES: list = [
           "matpreview envmap.exr or a written .pfm renders 0.500 in every channel, the same as with "
           "`\"rgb L\" [1 1 1]` (and 1.500 with `\"rgb scale\" [3 3 3]`).",
           kind="renderer", partial=True,
+          # rs_pbrt helper (session 3): the harness now gives rs_pbrt a Radiance .hdr copy of such a
+          # map (bench/pbrt_text.py envmaps_to_hdr), so this holds only for a harness without it
           when=all_of(output_matches(r'"string mapname" \[ "[^"]*\.(exr|pfm)" \]', "an EXR/PFM mapname"),
-                      ratio_between(0.2, 1e9))),
+                      ratio_between(0.2, 1e9),
+                      Signature("the harness gives rs_pbrt the map as it is (no .hdr copy)",
+                                lambda r: not hasattr(__import__("pbrt_text"), "envmaps_to_hdr")))),
     # --- LuxRender targets of Mitsuba scenes: twosided and dotted names --------------------------------
     Cause(("cornell-box (mitsuba3)", "veach-bidir (mitsuba3)"), "luxrender",
           "Mitsuba twosided as doubleside; material names with \".\"",

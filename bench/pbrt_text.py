@@ -9,7 +9,9 @@ existing file absolute, (2b) gives rs_pbrt every ``"spectrum ..."`` value as a `
 named relative to its working folder (``spectra_to_files``: rs_pbrt 0.9.12 ignores inline
 wavelength-value lists and finds .spd files only by a name relative to its working folder),
 (2c) gives rs_pbrt every EXR/PFM/PNG/TGA light map as a Radiance ``.hdr`` copy
-(``envmaps_to_hdr``: rs_pbrt 0.9.12 reads no other light image), (3) inserts, just before ``WorldBegin``, a ``Film`` statement carrying
+(``envmaps_to_hdr``: rs_pbrt 0.9.12 reads no other light image), (2d) shifts a 2-D
+checkerboard's offsets by an even number of checks (``checkerboards_shifted``: rs_pbrt maps
+negative texture coordinates to one check), (3) inserts, just before ``WorldBegin``, a ``Film`` statement carrying
 the original film's parameters with the resolution replaced (a later Film replaces an earlier
 one in pbrt-v3) and optionally a ``Sampler``. Tokens are pbrt's: quoted strings, brackets,
 numbers and identifiers; comments are dropped.
@@ -129,6 +131,41 @@ def envmaps_to_hdr(tokens, folder):
         if src not in done:
             done[src] = radiance_hdr.to_hdr(src, os.path.join(folder, f"_env_{len(done) + 1}.hdr"))
         out[j] = '"' + os.path.abspath(done[src]) + '"'
+    return out
+
+
+#: an even number of checks added to a 2-D checkerboard's offsets: the same pattern in pbrt-v3
+#: (parity of floor(s) + floor(t) is unchanged), non-negative for |s|, |t| < 256 in rs_pbrt;
+#: float32 spacing at 256 is 3e-5 of a check
+CHECKER_SHIFT = 256
+
+
+def checkerboards_shifted(tokens):
+    """Every 2-D ``checkerboard`` Texture with ``uv`` or ``planar`` mapping with ``udelta`` and
+    ``vdelta`` increased by ``CHECKER_SHIFT``. rs_pbrt 0.9.12 computes the check as
+    ``(s.floor() as u32 + t.floor() as u32) % 2`` (src/textures/checkerboard.rs): a Rust float ->
+    u32 cast saturates, so every negative coordinate is check 0 and the pattern turns into bands
+    (matpreview's ``vdelta`` -14); pbrt-v3 uses signed ints (textures/checkerboard.h)."""
+    out, i = [], 0
+    while i < len(tokens):
+        t = tokens[i]
+        if t != "Texture" or i + 3 >= len(tokens) or tokens[i + 3] != '"checkerboard"':
+            out.append(t)
+            i += 1
+            continue
+        params, end = parse_params(tokens, i + 4)
+        dim = params.get("integer dimension", ["2"])[0]
+        mapping = params.get("string mapping", ['"uv"'])[0].strip('"')
+        if dim.strip('"') != "2" or mapping not in ("uv", "planar"):
+            out.extend(tokens[i:end])
+            i = end
+            continue
+        for key in ("float udelta", "float vdelta"):
+            params[key] = [repr(float(params.get(key, ["0"])[0]) + CHECKER_SHIFT)]
+        out.extend(tokens[i:i + 4])
+        for k, v in params.items():
+            out += [f'"{k}"', "["] + v + ["]"]
+        i = end
     return out
 
 

@@ -16,7 +16,7 @@ Film size and samples are overridden in the harness, never by editing the scene 
 - lxs: ``pyluxcore.ParseLXS`` plus the fix-ups of RENDERERS.md (they live only here).
 - rs_pbrt: a temporary flattened copy of the file (Includes inlined, file names absolute, a
   ``Film`` with the resolution replaced before ``WorldBegin``, spectra as .spd files, EXR/PFM/PNG
-  light maps as Radiance .hdr copies: see ``pbrt_text.py``), run in a temporary folder; spp through ``-s``. rs_pbrt writes only 8-bit sRGB ``pbrt.png``; it is decoded to linear and, with
+  light maps as Radiance .hdr copies, checkerboards shifted to non-negative coordinates: see ``pbrt_text.py``), run in a temporary folder; spp through ``-s``. rs_pbrt writes only 8-bit sRGB ``pbrt.png``; it is decoded to linear and, with
   ``hdr=True`` (default), pixels that clip are recovered from a second render with Film
   ``"float scale"`` 1/64. rs_pbrt has no seed: seed k > 0 selects another sampler than the
   scene's own (see ``_RS_PBRT_SAMPLERS``), an independent noise pattern for a noise floor.
@@ -143,6 +143,7 @@ def _render_rs_pbrt(path, tmp, width, height, spp, seed, timeout, hdr, threads):
         tokens = ply_colors.strip_colors_in_tokens(tokens, tmp)  # rs_pbrt stops on vertex colours
         tokens = pbrt_text.spectra_to_files(tokens, tmp)          # rs_pbrt reads only relative .spd
         tokens = pbrt_text.envmaps_to_hdr(tokens, tmp)            # rs_pbrt reads light maps only as .hdr
+        tokens = pbrt_text.checkerboards_shifted(tokens)          # rs_pbrt: negative s, t -> one check
     except (OSError, ValueError, pbrt_text.PbrtTextError) as e:
         raise RenderError(f"rs_pbrt: cannot prepare {path}: {e}") from None
     sampler = _rs_pbrt_sampler(tokens, seed)
