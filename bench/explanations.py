@@ -716,6 +716,33 @@ CAUSES: list = [
           "the .lxs render's seed floor 33.18 (Mitsuba 39.78; noise alone predicts 35.3); matpreview "
           "(mitsuba3) 27.31, x1.036, floor 26.49 (Mitsuba 30.67; predicted 28.0).",
           kind="renderer", when=all_of(ratio_between(0.96, 1.04), short_above(1.0))),
+    # Lux reader helper (session 3): /tmp/luxread renders (bench/render.py, LuxCore threads=1)
+    Cause("lux1 fullcornell", "mitsuba-3",
+          "sky below the horizon: LuxCore's sky/sky2 ground lights the box, Mitsuba's sunsky is black there",
+          "ParseLXS renders LuxRender's sunsky as LuxCore `sky` + `sun` (the export writes `sky2`; the two "
+          "agree: the LuxCore export is x0.94/0.95/0.95 of the .lxs, 28.36 dB aligned at 48 px, 64 spp). "
+          "Most of the light inside fullcornell's box is the sky's lower hemisphere (LuxCore's bright "
+          "ground), which Mitsuba 3's sunsky leaves black. The area light and the readers' materials "
+          "are not the cause.",
+          "48 px, 32 spp, the LuxCore export against the Mitsuba 3 export (each with one light kept): "
+          "area light alone Mitsuba x0.93/0.99/0.95 of LuxCore; sky alone x0.23/0.27/0.31; LuxCore's sky2 "
+          "with `ground.enable = 1`, `ground.color = 0 0 0` (the sky above the horizon only) falls from "
+          "(980, 1306, 1139) to (316, 477, 571) mean, against Mitsuba's (229, 348, 356): the lower "
+          "hemisphere is ~2/3 of the sky light; the rest (x0.72/0.73/0.62) is the sky model above it.",
+          kind="renderer", partial=True,
+          when=all_of(output_has('type="sunsky"'), ratio_between(0.2, 0.6))),
+    Cause(("lux1 fullcornell", "luxcore twosided", "luxcore simple-mat"), "*",
+          "Lux glossy ks is the coat's F0: read so for constant ks, a textured ks still a tint on IOR 1.49",
+          "glossy2 without `index` takes ks as the coat's normal-incidence reflectance; the LuxCore and "
+          "LuxRender readers now store the canonical coat's IOR from it (formulas.fresnel."
+          "schlick_coat_from_f0; ks 0.5 -> IOR 5.83) and keep ks in the record for the Lux writers.",
+          "a glossy2 sphere (kd 0.5/0.05/0.05, ks 0.5, u 0.1; 48 px, 256 spp, LuxCore threads=1, floor "
+          "43.64) against its Mitsuba 3 export: 23.29 dB aligned as a tint on IOR 1.49 (mean G/B x0.645), "
+          "29.95 with int_ior 5.83 (x0.954; red, the base under the coat, x0.90 -> x0.80).",
+          fix="importers/luxcore/materials.py _glossy2_coat, importers/luxrender/materials.py _glossy_coat "
+              "(done); a textured ks (fullcornell's green substrate) is still a tint on IOR 1.49 (warned).",
+          partial=True, when=all_of(warned("read as the tint of the canonical coat's IOR"), short_above(1.0))),
+
 ]
 
 
@@ -832,4 +859,17 @@ RULED_OUT: list = [
              "0.562 rendered at 8x the spp: 27.73 dB aligned, against 27.53 at 64 spp) and the red matte "
              "monkey (x1.013, 8-bit MSE 10 against 128 over the rest): the gap is the metal2 floor and the "
              "matte/metal2 mix"),
+    # Lux reader helper (session 3)
+    RuledOut("luxcore alloy", "*",
+             "LuxCore's metal2 roughness convention (alpha = uroughness, no square): slg SchlickDistribution_D "
+             "is r/(pi (1 + (r - 1) cos^2)^2) with r = u*v, GGX with alpha^2 = r; rendered, a metal2 sphere "
+             "(n 0.2/0.4/1.2, k 3.5/2.8/2.3) under a small area light, 48 px, 256 spp, LuxCore threads=1: "
+             "u 0.1 is 40.57 dB aligned from Mitsuba 3 roughconductor GGX alpha 0.1, 28.38 from alpha "
+             "0.178, 22.70 from 0.316; u 0.316 is 48.57 from alpha 0.316 (22.87 from 0.1). The Blender "
+             "row's better fit at Cycles roughness 0.562 is not metal2's alpha"),
+    RuledOut("lux1 fullcornell", "[mp]*",
+             "the readers (the LuxCore export of the canonical scene renders x0.94/0.95/0.95 of the .lxs "
+             "through ParseLXS, 28.36 dB aligned, 48 px, 64 spp, threads=1) and the area light's units "
+             "(alone: Mitsuba 3 x0.93-0.99 of LuxCore)"),
+
 ]
