@@ -719,8 +719,9 @@ CAUSES: list = [
     # Lux reader helper (session 3): /tmp/luxread renders (bench/render.py, LuxCore threads=1)
     Cause("lux1 fullcornell", "mitsuba-3",
           "sky below the horizon: LuxCore's sky/sky2 ground lights the box, Mitsuba's sunsky is black there",
-          "ParseLXS renders LuxRender's sunsky as LuxCore `sky` + `sun` (the export writes `sky2`; the two "
-          "agree: the LuxCore export is x0.94/0.95/0.95 of the .lxs, 28.36 dB aligned at 48 px, 64 spp). "
+          "ParseLXS turns LuxRender's sunsky into LuxCore 1.x `sky` + `sun`, rendered as `sky2` + `sun` "
+          "(bench/lxs_fixups.py 6), the LuxCore export's types too (the export is x0.94/0.95/0.95 of the "
+          ".lxs, 28.36 dB aligned at 48 px, 64 spp). "
           "Most of the light inside fullcornell's box is the sky's lower hemisphere (LuxCore's bright "
           "ground), which Mitsuba 3's sunsky leaves black. The area light and the readers' materials "
           "are not the cause.",
