@@ -249,6 +249,12 @@ class LightsMixin:
                 params.setdefault("matrix", tuple(np.asarray(_m(w.matrix), float).ravel()))
                 if w.source is not None and w.source.format.startswith("lux"):
                     self._lux_sunsky_units(w, params)
+            if w.source is not None and w.source.format == "luxcore" and w.params.get("sky_type") == "sky2":
+                # measured (bench/explanations.py, luxcore twosided): sky2 lights the lower
+                # hemisphere too (a LuxCore environment camera, zenith sun, T 2.2: 1.3-1.8x the zenith's
+                # luminance there), which Mitsuba's sunsky (0.6 and 3) leaves black
+                self.warn("approximated-light", "LuxCore sky2's radiance below the horizon (its ground) "
+                          "is not written: Mitsuba's sunsky is black below the horizon")
             dropped = sorted(set(w.params) - set(params))
             if dropped:
                 self.warn("unsupported-parameter", f"{plugin} parameters {dropped} have no Mitsuba "
