@@ -744,6 +744,44 @@ CAUSES: list = [
               "(done); a textured ks (fullcornell's green substrate) is still a tint on IOR 1.49 (warned).",
           partial=True, when=all_of(warned("read as the tint of the canonical coat's IOR"), short_above(1.0))),
 
+    # gap helper (session 3): measured by ratio images against the source renderer, one change
+    # at a time in the written file (/tmp/gapw, bench/render.py, LuxCore threads=1)
+    Cause("veach-mis (mitsuba3)", "luxcore", "path depth one bounce short (LuxCore depth 2 for max_depth 3)",
+          "the source's max_depth 3 (one indirect bounce) was written as LuxCore depth 2 "
+          "(pathdepth.max_depth_to_bounces); LuxCore's depth counts path vertices, so 2 loses the "
+          "indirect bounce: the walls at the image edges (lit mostly by the back wall) render dark.",
+          "64x36, 256 spp, against Mitsuba 3 at 256 spp (floor 38.49): the written file 26.93 dB aligned "
+          "(5x8 blocks of the clipped image: x0.65-0.77 in the bottom corners, x0.83-0.92 at the edges); "
+          "path.pathdepth.total/diffuse/glossy/specular 3: 28.07 (reruns of one file 27.46-28.17), every "
+          "block x0.96-1.04 but the smooth plate's x1.11-1.15; depth 1: 21.84.",
+          fix="core/formulas/pathdepth.py max_depth_to_luxcore_depth, used by exporters/luxcore/writer.py "
+              "(the lead's change).",
+          partial=True, when=output_has("path.pathdepth.total = 2")),
+    Cause("veach-mis (mitsuba3)", "luxcore", "Beckmann lobes as GGX (LuxCore's metal2 has only GGX)",
+          "LuxCore's metal2 has only the Schlick (GGX) distribution; GGX's long tail spreads the "
+          "3040-radiance small sphere over the smooth plate's dark half (Beckmann alpha 0.01 keeps it "
+          "black): after the depth fix this is the systematic part of the gap, the rest is LuxCore's noise.",
+          "64x36, Mitsuba 3 at 8192 spp as truth: LuxCore (depth 3, 8192 spp) 31.15 dB aligned; the "
+          "Mitsuba source with distribution ggx at the written alpha (x0.833) 30.99 from it and 36.33 "
+          "from the LuxCore render. Mitsuba GGX at alpha x0.6/0.7/0.75/0.9/1.0: 30.94/31.96/31.87/29.99/"
+          "28.52 (x0.70 in the LuxCore file: 31.08, no gain there). LuxCore's seed floor at 256 spp 27.97 "
+          "(Mitsuba's 38.49): LuxCore's noise plus this lobe predict ~28.5 dB, measured 27.5-28.2.",
+          kind="renderer", partial=True, when=warned("beckmann roughness written as LuxCore's Schlick")),
+    Cause("luxcore twosided", "mitsuba-[03]*", "sky2's lower hemisphere (ground) and glossy2's ks",
+          "the remaining gap after the sky units and frame fixes (the earlier x1.6-2.0 was the sky_scale "
+          "found 2.6x too high; now the floor is x0.96 on the eroded geometry mask, the image x0.66) is "
+          "two things: LuxCore's sky2 lights the lower hemisphere (an environment camera under sky2 "
+          "alone: 1.3-1.8x the zenith's luminance below the horizon) where Mitsuba's sunsky is black: "
+          "the camera sees it past the floor and the panel's glossy face reflects it; and glossy2's ks "
+          "read as a tint of a 1.5-IOR coat instead of its F0 (the panel reflects an eighth as much).",
+          "64x48, 256 spp, LuxCore threads=1 (seed floor 38.33; Mitsuba's 38.68): the Mitsuba 3 export "
+          "7.82 dB aligned from the source; from the source with a black matte plane 4000 units wide at "
+          "z -0.01 (LuxCore's lower hemisphere blacked out): 27.52 (x0.991); the export with the panel's "
+          "roughplastic int_ior 5.83 (F0 0.5) instead of specular_reflectance 0.5, against that source: "
+          "32.93 (x1.004). Mitsuba's sunsky has no ground; the writer now warns; baking sky2 into an "
+          "envmap would need LuxCore's sky2 (Hosek-Wilkie) model, which formulas.sky lacks.",
+          kind="renderer", partial=True,
+          when=all_of(warned("below the horizon (its ground) is not written"), short_above(1.0))),
 ]
 
 
@@ -873,4 +911,12 @@ RULED_OUT: list = [
              "through ParseLXS, 28.36 dB aligned, 48 px, 64 spp, threads=1) and the area light's units "
              "(alone: Mitsuba 3 x0.93-0.99 of LuxCore)"),
 
+    # gap helper (session 3)
+    RuledOut("veach-mis (mitsuba3)", "luxcore",
+             "the camera (fov on the larger axis, 16:9 film) and the pixel filter: with depth 3 the 5x8 "
+             "block ratios of the 8192-spp renders are x0.96-1.03 along every image edge (0.93-0.94 only in the bottom row's middle, the rough plate), no offset "
+             "beyond LuxCore's one row (64x36); only the spheres' one-pixel rims differ"),
+    RuledOut("luxcore twosided", "mitsuba-3",
+             "the checker texture's phase and the floor's uv: once LuxCore's one-row offset is undone the "
+             "ratio image of the floor is flat (sky alone x0.93, light alone x0.99 on the geometry)"),
 ]
