@@ -782,6 +782,67 @@ CAUSES: list = [
           "envmap would need LuxCore's sky2 (Hosek-Wilkie) model, which formulas.sky lacks.",
           kind="renderer", partial=True,
           when=all_of(warned("below the horizon (its ground) is not written"), short_above(1.0))),
+
+    # rs_pbrt helper (session 3): the harness now gives rs_pbrt EXR/PFM/PNG light maps as Radiance
+    # .hdr copies and shifts checkerboards to non-negative coordinates (bench/pbrt_text.py); measured
+    # with bench/render.py at the bench's size and 64 spp, one change at a time in a copy of the
+    # written file (/tmp/rs-bench2, commit 7e7378d): matpreview (mitsuba3) 10.68 -> 26.51 dB, (mitsuba
+    # 0.5) 10.86 -> 22.38, luxcore alloy 8.61 -> 15.72 aligned, lux1 fullcornell 8.84 -> 13.66,
+    # luxcore twosided 15.30 -> 7.52 (its sky, read at last, is black below the horizon: below)
+    Cause(("matpreview (mitsuba3)", "matpreview (mitsuba 0.5)"), "pbrt-v3",
+          "checkerboard at negative texture coordinates: rs_pbrt renders one check",
+          "the floor's checkerboard is written with `\"float vdelta\" [ -14 ]` (Mitsuba's to_uv scale "
+          "8 and pbrt's v flip), right for pbrt-v3, but rs_pbrt 0.9.12 computes the check as "
+          "`(s.floor() as u32 + t.floor() as u32) % 2` and the u32 cast saturates negative values to 0: "
+          "the floor renders as wide bands, not checks.",
+          "the written file with vdelta -14 -> 2 (16 checks, the same pattern in pbrt-v3), rs_pbrt seed 0: "
+          "matpreview (mitsuba3) 17.91 -> 27.74 dB (floor 30.91), (mitsuba 0.5) 17.03 -> 25.73 (floor 25.34).",
+          kind="renderer", fix="bench/pbrt_text.py checkerboards_shifted (done: +256 checks on udelta/vdelta)",
+          when=all_of(output_has('"checkerboard"'),
+                      Signature("the harness gives rs_pbrt the checkerboard's offsets as written",
+                                lambda r: not hasattr(__import__("pbrt_text"), "checkerboards_shifted")))),
+    Cause("matpreview (mitsuba 0.5)", "pbrt-v3", "rs_pbrt's own noise is above the source's noise floor",
+          "with the map read and the checks fixed the render matches the source's brightness (mean "
+          "x0.997) and its error is rs_pbrt's sampling noise, which is above Mitsuba's on this scene.",
+          "128x96, 64 spp: rs_pbrt seed 0 against seeds 1 / 2 of the written file 22.55 / 22.59 dB "
+          "(Mitsuba's floor 25.34); seeds 0 / 1 / 2 from the source 25.73 / 22.38 / 22.38 (the bench "
+          "renders seed 2).",
+          kind="renderer", when=all_of(ratio_between(0.97, 1.03), short_above(1.0))),
+    Cause("matpreview (mitsuba3)", "pbrt-v3", "rs_pbrt's own noise (and a firefly) above the source's floor",
+          "with the map read and the checks fixed the remaining error is mostly rs_pbrt's noise: its "
+          "seed-to-seed PSNR is below Mitsuba's; the bench's seed (sampler) 2 adds a firefly of radiance "
+          "~1700 (mean x1.27, x1.09 without it). The rest, red x1.15 on the plastic, is not measured "
+          "(Mitsuba's smooth plastic written as pbrt uber with roughness 0).",
+          "128x96, 64 spp: rs_pbrt seed 0 against seeds 1 / 2 of the written file 27.45 / 27.96 dB "
+          "(Mitsuba's floor 30.91); seeds 0 / 1 / 2 from the source 27.74 / 26.24 / 26.51, mean "
+          "x1.092 / x1.090 / x1.274, max 23 / 66 / 1668.",
+          kind="renderer", partial=True, when=all_of(ratio_between(1.03, 1.35), short_above(1.0))),
+    Cause("luxcore alloy", "pbrt-v3", "environment map gamma (LuxCore applies 2.2 to the EXR) not baked",
+          "LuxCore's infinite light applies its gamma 2.2 to sky.exr; the pbrt writer names the EXR "
+          "as it is (pbrt has no gamma for a light map), so the sky is brighter (the Mitsuba writer "
+          "bakes x^2.2 into a linear copy).",
+          "the written file with the map replaced by a Radiance copy of sky.exr^2.2 (rs_pbrt, 128x171, "
+          "64 spp): 15.73 -> 25.28 dB aligned (floor 36.41), mean x1.79 -> x1.09 (the Mitsuba 3 row with "
+          "the gamma baked: 24.95).",
+          fix="exporters/pbrt (the infinite light): bake the stored gamma into a linear copy of the map, "
+              "as exporters/mitsuba/lights.py _gamma_baked does (formulas.envmap.apply_image_gamma).",
+          partial=True,
+          when=all_of(output_matches(r'"string mapname" \[ "[^"]*\.exr" \]', "an EXR mapname"),
+                      output_lacks("_linear.exr"), ratio_between(1.4, 2.2))),
+    Cause(("luxcore twosided", "lux1 fullcornell"), "pbrt-v3",
+          "sky below the horizon: black in the baked Preetham map",
+          "the sky is written as a Preetham lat-long PFM whose lower half is 0; LuxCore's sky2 (and the "
+          "LuxRender sunsky through ParseLXS) lights the lower hemisphere (a ground): twosided's camera "
+          "sees it past the floor, fullcornell's window lets it into the box.",
+          "the written file with the PFM's lower half set to its horizon row (Radiance copy; rs_pbrt, "
+          "64 spp): luxcore twosided 7.52 -> 20.74 dB aligned (floor 29.25), mean x0.669 -> x0.915 "
+          "(the lower half as the mirrored upper half: 18.05); lux1 fullcornell 13.66 -> 16.81 (floor "
+          "23.09), mean x0.335 -> x0.774.",
+          fix="exporters/pbrt/sky.py (formulas.sky.preetham_sky_latlong): write LuxCore's radiance below "
+              "the horizon (its sky2 ground model, which formulas.sky lacks) or warn, as the Mitsuba "
+              "writer now does.",
+          partial=True,
+          when=Signature("the converted file's sky PFM is black below the horizon", lambda r: _sky_pfm_ground_black(r))),
 ]
 
 
@@ -920,3 +981,30 @@ RULED_OUT: list = [
              "the checker texture's phase and the floor's uv: once LuxCore's one-row offset is undone the "
              "ratio image of the floor is flat (sky alone x0.93, light alone x0.99 on the geometry)"),
 ]
+
+
+# rs_pbrt helper (session 3): the signature of the "sky below the horizon" cause (looked up when
+# a row is tested, so it may follow the CAUSES list)
+def _sky_pfm_ground_black(row) -> bool:
+    """The converted pbrt file's infinite-light PFM has only zeros in its lower half."""
+    import os
+    import re
+    import numpy as np
+    text = _output_text(row)
+    m = text and re.search(r'"string mapname" \[ "([^"]*\.pfm)" \]', text)
+    if not m:
+        return False
+    path = os.path.join(os.path.dirname(row.get("output_file") or ""), m.group(1))
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError:
+        return False
+    head = data.split(b"\n", 3)
+    if len(head) < 4 or head[0].strip() not in (b"PF", b"Pf"):
+        return False
+    w, h = (int(x) for x in head[1].split())
+    nc = 3 if head[0].strip() == b"PF" else 1
+    img = np.frombuffer(head[3], dtype="<f4" if float(head[2]) < 0 else ">f4", count=w * h * nc)
+    bottom_first = img.reshape(h, w * nc)
+    return bool(np.all(bottom_first[: h // 2] == 0)) and bool(np.any(bottom_first[h // 2:] > 0))
