@@ -843,6 +843,19 @@ CAUSES: list = [
               "writer now does.",
           partial=True,
           when=Signature("the converted file's sky PFM is black below the horizon", lambda r: _sky_pfm_ground_black(r))),
+    Cause("luxcore simple-mat", "blender", "coloured glossy2 ks: the coat's tint is not shown in Blender",
+          "the LuxCore reader now reads glossy2's green ks (0, 0.5, 0) as a coat of IOR 5.83 (F0 0.5, the "
+          "largest channel) tinted (0, 1, 0) (exact at normal incidence in Mitsuba, which applies the "
+          "tint); the Blender builder's Principled coat drops `specular_reflectance`, so the coat "
+          "reflects 0.5 white where LuxCore's reflects green.",
+          "bench --scene \"luxcore simple-mat\" --targets blender,mitsuba-3,luxcore --no-knobs (128x96, 64 "
+          "spp, floor 20.44): blender 17.72 dB aligned (the blender-view helper's 18.25 with the old "
+          "IOR-1.49 tint, 17.71 with IOR 5.83 untinted: the same figure); mitsuba-3 18.58 (18.64 before); "
+          "luxcore 21.09.",
+          fix="importers/shading.py coated_diffuse: show a coloured specular_reflectance (e.g. a tinted "
+              "Glossy layer over the base instead of the Principled coat).",
+          partial=True, when=all_of(warned("coloured ks"), short_above(1.0))),
+
 ]
 
 
