@@ -140,3 +140,45 @@ def test_luxrender_substrate_and_plastic_ks_as_the_coat_f0(tmp_path):
     stmt = next(l for l in text.splitlines() if l.startswith('MakeNamedMaterial "material_21__base"')
                 or l.startswith('MakeNamedMaterial "material_21"'))
     assert '"index"' not in stmt and '"Ks-floor"' in stmt, stmt
+
+
+PLANE_SCN = """scene.camera.type = "perspective"
+scene.camera.lookat.orig = 0 0 2
+scene.camera.lookat.target = 0 0 0
+scene.camera.up = 0 1 0
+scene.camera.fieldofview = 5
+scene.lights.sky.type = "constantinfinite"
+scene.lights.sky.color = 1 1 1
+scene.materials.m.type = "glossy2"
+scene.materials.m.kd = 0 0 0
+scene.materials.m.ks = 0.5 0.5 0.5
+scene.materials.m.uroughness = 0.1
+scene.materials.m.vroughness = 0.1
+scene.shapes.q.type = "inlinedmesh"
+scene.shapes.q.vertices = -10 -10 0 10 -10 0 10 10 0 -10 10 0
+scene.shapes.q.faces = 0 1 2 0 2 3
+scene.objects.q.shape = "q"
+scene.objects.q.material = "m"
+"""
+
+
+def test_glossy2_coat_renders_alike_in_luxcore_and_mitsuba(tmp_path):
+    """A black-based glossy2 (ks 0.5, no index) seen head-on under a white sky reflects about
+    its F0; its Mitsuba 3 export must too (as a tint on the IOR-1.49 coat it reflected ~0.03).
+    Measured: LuxCore 0.482, the Mitsuba 3 export 0.495 (8 px, 64 spp)."""
+    import sys
+    from pbr_bridge.core import pipeline
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "bench"))
+    from render import render_file
+    d = str(tmp_path)
+    with open(os.path.join(d, "s.scn"), "w") as f:
+        f.write(PLANE_SCN)
+    with open(os.path.join(d, "s.cfg"), "w") as f:
+        f.write('scene.file = "s.scn"\nfilm.width = 8\nfilm.height = 8\nrenderengine.type = "PATHCPU"\n'
+                'path.pathdepth.total = 2\n')
+    lux = render_file(os.path.join(d, "s.cfg"), "luxcore", 8, 8, spp=64, threads=1).mean()
+    s = pipeline.read_file(os.path.join(d, "s.cfg"), Report())
+    pipeline.write_scene(s, os.path.join(d, "m", "s.xml"), "mitsuba-3", Report())
+    mts = render_file(os.path.join(d, "m", "s.xml"), "mitsuba", 8, 8, spp=64).mean()
+    assert lux > 0.4, lux
+    assert abs(mts / lux - 1.0) < 0.15, (mts, lux)
