@@ -30,7 +30,7 @@ def test_unbounded_depth_is_written_as_the_cap_with_a_warning(tmp_path, target, 
 
 def test_luxcore_depth_counts_path_vertices():
     """LuxCore depth d is the canonical max_depth d (its last vertex samples no light; measured on
-    luxcore cornell against pbrt and Cycles); 1 renders direct lighting as 2 does."""
+    luxcore cornell against pbrt and Cycles); 1 renders about direct lighting (x0.96), read as 2."""
     assert [pathdepth.lux_depth_to_max_depth(d) for d in (1, 2, 3, 6)] == [2, 2, 3, 6]
     assert [pathdepth.max_depth_to_lux_depth(m) for m in (0, 1, 2, 6)] == [1, 1, 2, 6]
     assert pathdepth.max_depth_to_lux_depth(-1) == pathdepth.UNBOUNDED_BOUNCES

@@ -13,8 +13,9 @@ Facts:
   ``maxdepth 5`` -> ``path.maxdepth 5``). LuxRender 1.x itself is not checked.
 * LuxCore ``path.pathdepth.total`` (default 6; older ``path.maxdepth``) and its per-kind
   caps count path vertices, and the last vertex samples no light, so LuxCore depth d is
-  the canonical (Mitsuba) ``max_depth`` d for d >= 2; depths 1 and 2 both render direct
-  lighting only. Measured in session 3 on luxcore cornell (diffuse cap 4): pbrt
+  the canonical (Mitsuba) ``max_depth`` d for d >= 2. LuxCore depth 1 renders about direct
+  lighting (veach-mis against Mitsuba max_depth 2: depth 1 x0.956, depth 2 x1.009), so it
+  is read as 2, an approximation of ~4%. Measured in session 3 on luxcore cornell (diffuse cap 4): pbrt
   ``maxdepth 3`` matches LuxCore (27.52 dB, mean x1.000, seed floor 26.15) and Cycles at
   ``c - 2`` bounces per kind matches (30.49 dB aligned against the floor 30.10, mean
   x1.000); the earlier pbrt-like reading (d + 1) gave one bounce too many (x1.068).
@@ -44,8 +45,8 @@ def max_depth_to_bounces(max_depth: int) -> int:
 def lux_depth_to_max_depth(depth: int) -> int:
     """LuxCore path depth (``path.pathdepth.total``, ``path.russianroulette.depth``) or
     LuxRender ``maxdepth``/``eyedepth`` ->
-    canonical ``max_depth``: ``max(d, 2)`` (LuxCore 1 renders direct lighting, as 2 does).
-    Exact for d >= 1 in what is rendered."""
+    canonical ``max_depth``: ``max(d, 2)``. Exact for d >= 2; LuxCore 1 renders ~0.96 of
+    direct lighting (the nearest canonical depth, 2)."""
     return max(int(depth), 2)
 
 
