@@ -1,5 +1,10 @@
-"""Environment images for pbrt exports: read EXR (OpenEXR package) or PFM
-(``core.formulas.envmap.read_pfm``), write EXR; rows from the top."""
+"""Environment images for the writers: read EXR or PFM (``core.formulas.envmap.read_pfm``),
+write EXR; rows from the top.
+
+EXR goes through the OpenEXR package where it is installed (the tests' and the benchmark's
+venv) and otherwise through Blender's own image API (``bpy.data.images``), which is what an
+installed add-on has: the add-on's runtime dependencies are what Blender ships (bpy, numpy).
+Blender keeps pixel rows bottom-up, RGBA float, linear for float images."""
 from __future__ import annotations
 
 import os
@@ -12,7 +17,10 @@ def read_image(path: str):
     ext = os.path.splitext(path)[1].lower()
     try:
         if ext == ".exr":
-            import OpenEXR
+            try:
+                import OpenEXR
+            except ImportError:
+                return _read_with_blender(path)
             with OpenEXR.File(path) as f:
                 ch = f.channels()
                 if "RGB" in ch:
@@ -32,7 +40,58 @@ def read_image(path: str):
 
 
 def write_exr(path: str, img: np.ndarray) -> None:
-    import OpenEXR
     os.makedirs(os.path.dirname(path), exist_ok=True)
+    try:
+        import OpenEXR
+    except ImportError:
+        _write_with_blender(path, img)
+        return
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     OpenEXR.File(header, {"RGB": np.ascontiguousarray(img, dtype=np.float32)}).write(path)
+
+
+def _read_with_blender(path: str):
+    import bpy
+    im = bpy.data.images.load(path, check_existing=False)
+    try:
+        _linear(im)
+        w, h = im.size
+        c = im.channels
+        px = np.empty(w * h * c, dtype=np.float32)
+        im.pixels.foreach_get(px)
+        return np.ascontiguousarray(px.reshape(h, w, c)[::-1, :, :3])
+    finally:
+        bpy.data.images.remove(im)
+
+
+def _write_with_blender(path: str, img: np.ndarray) -> None:
+    """Through a scratch scene's output settings (32-bit float EXR, linear override): Image.save()
+    of a generated float image writes sRGB-encoded values (measured in bpy 5.0: 100 -> 7.13)."""
+    import bpy
+    a = np.asarray(img, dtype=np.float32)
+    h, w = a.shape[:2]
+    rgba = np.ones((h, w, 4), dtype=np.float32)
+    rgba[..., :3] = a[::-1, :, :3] if a.ndim == 3 else a[::-1, :, None]
+    im = bpy.data.images.new("pbr_bridge_envmap_out", w, h, alpha=True, float_buffer=True)
+    sc = bpy.data.scenes.new("pbr_bridge_envmap_out")
+    try:
+        im.pixels.foreach_set(rgba.ravel())
+        out = sc.render.image_settings
+        out.file_format, out.color_depth = "OPEN_EXR", "32"
+        out.color_management = "OVERRIDE"
+        _linear(out.linear_colorspace_settings)
+        im.save_render(path, scene=sc)
+    finally:
+        bpy.data.images.remove(im)
+        bpy.data.scenes.remove(sc)
+
+
+def _linear(settings) -> None:
+    """Blender's scene-linear space on an image or output (names by version)."""
+    settings = getattr(settings, "colorspace_settings", settings)
+    for name in ("Linear Rec.709", "Linear"):
+        try:
+            settings.name = name
+            return
+        except TypeError:
+            continue
