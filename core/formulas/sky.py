@@ -13,7 +13,8 @@ with A..E linear in T (``_PEREZ``), the zenith luminance (kcd/m^2)
 ``chi = (4/9 - T/120)(pi - 2 theta_s)``, and the zenith chromaticities
 ``x_z, y_z = [T^2, T, 1] M [theta_s^3, theta_s^2, theta_s, 1]^T`` (``_ZENITH_X/Y``).
 xyY -> XYZ -> linear sRGB (``spectra.xyz_to_rgb``).  Domain: theta <= 90 deg (the
-model has no ground: texels below the horizon are black), theta_s in [0, 90] deg,
+model has no ground: texels below the horizon are black, or LuxCore sky2's continuation
+``below_horizon="luxcore"``), theta_s in [0, 90] deg,
 T in [2, 10] (the fitted range).  Error bound: the paper's fit; the image itself is
 exact to float32 at texel centres (no supersampling).
 
@@ -69,16 +70,28 @@ def preetham_zenith(turbidity: float, theta_s: float) -> tuple:
     return float(y_z), float(tv @ _ZENITH_X @ sv), float(tv @ _ZENITH_Y @ sv)
 
 
-def preetham_sky_rgb(directions, sun_direction, turbidity: float, up=(0.0, 0.0, 1.0)) -> np.ndarray:
-    """Linear sRGB sky radiance (Y in cd/m^2) for unit ``directions`` (..., 3); black below
-    the horizon.  ``sun_direction`` points to the sun, ``up`` to the zenith (same frame)."""
+def preetham_sky_rgb(directions, sun_direction, turbidity: float, up=(0.0, 0.0, 1.0),
+                     below_horizon: str = "black") -> np.ndarray:
+    """Linear sRGB sky radiance (Y in cd/m^2) for unit ``directions`` (..., 3).
+    ``sun_direction`` points to the sun, ``up`` to the zenith (same frame).
+
+    ``below_horizon``: ``"black"`` (Preetham's model has no ground) or ``"luxcore"``:
+    LuxCore sky2 without ``ground.enable`` (its default): a direction below the horizon gets
+    the sky formula with cos(theta) clamped to 0 and its true angle gamma to the sun
+    (fact: LuxCore ``src/slg/lights/sky2light.cpp``, ``SkyLight2::ComputeSkyRadiance`` uses
+    ``cosT = max(0, CosTheta(w))`` and ``ComputeRadiance`` returns it for every direction
+    unless ``ground.enable``), i.e. the horizon's luminance modulated by the sun's lobe.
+    Domain/bound: as above; the lower hemisphere has Preetham's (not Hosek-Wilkie's) shape."""
+    if below_horizon not in ("black", "luxcore"):
+        raise ValueError(f"below_horizon {below_horizon!r}")
     d = np.asarray(directions, dtype=np.float64)
     up = np.asarray(up, dtype=np.float64) / np.linalg.norm(up)
     s = np.asarray(sun_direction, dtype=np.float64)
     s = s / np.linalg.norm(s)
     theta_s = math.acos(min(1.0, max(0.0, float(s @ up))))   # a sun below the horizon: at it
     cos_t = d @ up
-    theta = np.arccos(np.clip(cos_t, -1.0, 1.0))
+    # LuxCore: theta clamped to the horizon below it (perez() clamps cos theta to 1e-3)
+    theta = np.arccos(np.clip(cos_t, 0.0 if below_horizon == "luxcore" else -1.0, 1.0))
     gamma = np.arccos(np.clip(d @ s, -1.0, 1.0))
     t = float(turbidity)
     zen = dict(zip("Yxy", preetham_zenith(t, theta_s)))
@@ -89,21 +102,23 @@ def preetham_sky_rgb(directions, sun_direction, turbidity: float, up=(0.0, 0.0, 
     big_y, x, y = out["Y"], out["x"], np.maximum(out["y"], 1e-9)
     xyz = np.stack([x * big_y / y, big_y, (1.0 - x - y) * big_y / y], axis=-1)
     rgb = xyz @ np.asarray(spectra.XYZ_TO_SRGB).T
-    rgb[cos_t <= 0.0] = 0.0
+    if below_horizon == "black":
+        rgb[cos_t <= 0.0] = 0.0
     return np.maximum(rgb, 0.0)
 
 
 def preetham_sky_latlong(height: int, sun_direction, turbidity: float, up=(0.0, 0.0, 1.0),
-                         fmt: str = "blender") -> np.ndarray:
+                         fmt: str = "blender", below_horizon: str = "black") -> np.ndarray:
     """(height, 2 height, 3) float32 lat-long image of the Preetham sky in ``fmt``'s
-    environment frame (``envmap.uv_to_direction``); ``sun_direction``/``up`` in that frame."""
+    environment frame (``envmap.uv_to_direction``); ``sun_direction``/``up`` in that frame;
+    ``below_horizon`` as ``preetham_sky_rgb``."""
     h = int(height)
     w = 2 * h
     u = (np.arange(w) + 0.5) / w
     v = (np.arange(h) + 0.5) / h
     uv = np.stack(np.meshgrid(u, v), axis=-1)
     dirs = envmap.uv_to_direction(uv, fmt)
-    return preetham_sky_rgb(dirs, sun_direction, turbidity, up).astype(np.float32)
+    return preetham_sky_rgb(dirs, sun_direction, turbidity, up, below_horizon).astype(np.float32)
 
 
 LUXCORE_SUN_TURBIDITY = np.array([2.0, 3.0, 4.0, 6.0, 8.0, 10.0])

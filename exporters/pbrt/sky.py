@@ -68,7 +68,10 @@ def _sky(w, wd, sun, up, zenith_deg, turbidity, lux):
     sky_model = str(p.get("sky_type") or p.get("light_type") or "")
     res = w.options.get("envmap_resolution")
     height = int(res or 256)
-    img = skyf.preetham_sky_latlong(height, sun, turbidity, up).astype(np.float64)
+    # LuxCore sky2 (and an .lxs sky, which LuxCore renders as sky2) lights the lower hemisphere
+    # with the horizon's sky (formulas.sky.preetham_sky_rgb below_horizon="luxcore")
+    below = "luxcore" if lux else "black"
+    img = skyf.preetham_sky_latlong(height, sun, turbidity, up, below_horizon=below).astype(np.float64)
     # lux: scaled to LuxCore sky2's measured irradiance on a horizontal plane (formulas.sky):
     # sky2 is Hosek-Wilkie, so only that integral matches; LuxRender 1.x sky/sunsky is
     # Preetham (this very shape) in units not measured here: pyluxcore renders an .lxs
@@ -81,6 +84,8 @@ def _sky(w, wd, sun, up, zenith_deg, turbidity, lux):
                    " (LuxRender 1.x's own sky scale assumed equal)"))
     else:
         note = f"; the {_source(wd) or 'source'} sky's units are not converted (Y in cd/m^2)"
+    ground = ("below the horizon LuxCore sky2's continuation of the horizon's sky, in Preetham's shape"
+              if lux else "no ground below the horizon")
     img = (img * tint).astype(np.float32)
     stem = "sky_preetham"
     if w.v4:
@@ -95,7 +100,7 @@ def _sky(w, wd, sun, up, zenith_deg, turbidity, lux):
     w.files.append(path)
     w.warn("approximated-light", f"{sky_model or wd.kind} sky written as a pbrt infinite light with a "
                                  f"{out.shape[1]}x{out.shape[0]} image of the Preetham et al. 1999 sky "
-                                 f"(T={turbidity:g}, no ground below the horizon){note}: {rel}")
+                                 f"(T={turbidity:g}, {ground}){note}: {rel}")
     pl = ParamList(w.version)
     pl.string("filename" if w.v4 else "mapname", rel)
     w.emit("AttributeBegin")
