@@ -126,8 +126,8 @@ def test_world_typed_property_edits_are_exported(blender):
 
 def test_environment_gamma_is_a_gamma_node_and_comes_back(blender, tmp_path):
     """LuxCore raises an infinite light's image to its gamma (2.2 by default): Cycles gets a Gamma
-    node; edited nodes export it again; pbrt, which cannot apply it, warns; the Mitsuba writer
-    writes a linearised copy of a float image (warned)."""
+    node; edited nodes export it again; the pbrt and Mitsuba writers, whose renderers read an
+    image linearly, write a linearised copy of a float image (warned)."""
     img = tmp_path / "env.pfm"
     from pbr_bridge.core.formulas import envmap
     envmap.write_pfm(str(img), np.full((4, 8, 3), 0.5, np.float32))
@@ -140,11 +140,15 @@ def test_environment_gamma_is_a_gamma_node_and_comes_back(blender, tmp_path):
     nt.nodes["Background"].inputs["Strength"].default_value = 2.0      # an edit: derived from nodes
     wd = pipeline.walk_scene(blender.context, Report()).world
     assert wd.kind == "envmap" and math.isclose(wd.params["gamma"], 2.2, rel_tol=1e-6) and wd.scale == 2.0
-    for target, ext, said in (("pbrt-v3", "pbrt", "gamma 2.2 not applied"),
-                              ("mitsuba-3", "xml", "written linearised")):
+    for target, ext in (("pbrt-v3", "pbrt"), ("pbrt-v4", "pbrt"), ("mitsuba-3", "xml")):
         r = Report()
-        pipeline.write_scene(s, str(tmp_path / target / f"x.{ext}"), target, r)
-        assert any(said in w.message for w in r.warnings), target
+        files = pipeline.write_scene(s, str(tmp_path / target / f"x.{ext}"), target, r)
+        assert any("written linearised" in w.message for w in r.warnings), target
+        copies = [f for f in files if f.endswith(".exr")]
+        assert copies, target
+        from pbr_bridge.importers.pbrt.envimage import read_image
+        got = read_image(copies[0])
+        assert np.allclose(got, 0.5 ** 2.2, rtol=1e-5), (target, got.mean())
 
 
 def test_warnings_carry_the_phase_they_were_given_in(blender, tmp_path):

@@ -18,7 +18,7 @@ from ...core.formulas import frames
 from ...core.formulas import sky as skyf
 from ...core.formulas.lights import luminance
 from ...core.scene import TextureRef
-from ...importers.pbrt.envimage import read_image, write_exr
+from ...importers.pbrt.envimage import linearised_copy
 from .xmlout import E, num, record_element
 
 
@@ -154,15 +154,10 @@ class LightsMixin:
         so both versions read the same radiance without the parameter (Mitsuba 3 has none, and
         its 0.x upgrade step rejects it); the written reference, or None (not a float image, or
         unreadable: the caller writes the parameter or warns)."""
-        if os.path.splitext(filename)[1].lower() not in (".exr", ".pfm") or not os.path.isfile(filename):
+        done = linearised_copy(filename, gamma, self.dir)
+        if done is None:
             return None
-        img = read_image(filename)
-        if img is None:
-            return None
-        stem = os.path.splitext(os.path.basename(filename))[0]
-        rel = f"textures/{stem}_gamma{gamma:g}_linear.exr"
-        path = os.path.join(self.dir, *rel.split("/"))
-        write_exr(path, envf.apply_image_gamma(img, gamma))
+        rel, path = done
         self.files.append(path)
         self.warn("approximated-light", f"environment image {os.path.basename(filename)!r} read with gamma "
                                         f"{gamma:g}: written linearised (x^{gamma:g}) as {rel} (no gamma parameter)")

@@ -22,7 +22,7 @@ from ...core.assets import Assets
 from ...core.formulas import envmap, frames
 from ...core.formulas import lights as light_units
 from ...core.scene import Blackbody, Spectrum, TextureRef
-from ...importers.pbrt.envimage import read_image, write_exr
+from ...importers.pbrt.envimage import linearised_copy, read_image, write_exr
 from .emit import ParamList, nums, raw_param, spectrum_param, string
 from .geometry import GeometryWriter
 from .materials import MaterialWriter, _deps, order
@@ -153,9 +153,25 @@ class Writer(OptionsMixin):
         size from ``options["envmap_resolution"]`` or the same pixel count)."""
         have = wd.params.get("parameterization", "latlong")
         want = "equal-area" if self.v4 else "latlong"
+        src = wd.filename
+        gamma = float(wd.params.get("gamma", 1.0))
+        if gamma != 1.0:
+            # pbrt reads an image's values linearly: a source that decodes it with a gamma
+            # (LuxCore's infinite light, 2.2 by default) gets a linearised copy
+            done = linearised_copy(wd.filename, gamma, self.out_dir)
+            if done is None:
+                self.warn("approximated-light", f"environment image gamma {gamma:g} not applied "
+                                                "(pbrt reads the image's values linearly; not a readable float image)")
+            else:
+                rel, src = done
+                self.files.append(src)
+                self.warn("approximated-light", f"environment image {os.path.basename(wd.filename)!r} read with "
+                                                f"gamma {gamma:g}: written linearised (x^{gamma:g}) as {rel}")
+                if have == want:
+                    return rel
         if have == want:
             return self.asset(wd.filename)
-        img = read_image(wd.filename) if os.path.exists(wd.filename) else None
+        img = read_image(src) if os.path.exists(src) else None
         if img is None:
             self.warn("approximated-light", f"environment image {os.path.basename(wd.filename)!r} could not be "
                                             f"resampled to {want} (missing or unreadable); referenced unchanged")
@@ -187,9 +203,6 @@ class Writer(OptionsMixin):
             s = wd.scale
             if wd.kind == "envmap":
                 pl.string("filename" if self.v4 else "mapname", self.envmap_file(wd))
-                if float(wd.params.get("gamma", 1.0)) != 1.0:
-                    self.warn("approximated-light", f"environment image gamma {wd.params['gamma']:g} not applied "
-                                                    "(pbrt reads the image's values linearly)")
                 if self.v4 and c not in ((1.0, 1.0, 1.0), 1.0):
                     if isinstance(c, tuple) and max(c) - min(c) < 1e-12:
                         s, c = s * c[0], (1.0, 1.0, 1.0)

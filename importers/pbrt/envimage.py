@@ -50,6 +50,25 @@ def write_exr(path: str, img: np.ndarray) -> None:
     OpenEXR.File(header, {"RGB": np.ascontiguousarray(img, dtype=np.float32)}).write(path)
 
 
+def linearised_copy(filename: str, gamma: float, out_dir: str):
+    """A float environment image that its source renderer reads with ``gamma`` (LuxCore's
+    infinite light: 2.2 by default, EXR included; Mitsuba 0.6's envmap ``gamma``) written
+    linearised into ``out_dir/textures`` (formulas.envmap.apply_image_gamma), for a target that
+    reads the file's values as they are.  Returns (relative name, written path), or None when
+    the file is not a readable float image (EXR/PFM): the caller then warns."""
+    from ...core.formulas import envmap as envf
+    if os.path.splitext(filename)[1].lower() not in (".exr", ".pfm") or not os.path.isfile(filename):
+        return None
+    img = read_image(filename)
+    if img is None:
+        return None
+    stem = os.path.splitext(os.path.basename(filename))[0]
+    rel = f"textures/{stem}_gamma{gamma:g}_linear.exr"
+    path = os.path.join(out_dir, *rel.split("/"))
+    write_exr(path, envf.apply_image_gamma(img, gamma))
+    return rel, path
+
+
 def _read_with_blender(path: str):
     import bpy
     im = bpy.data.images.load(path, check_existing=False)
