@@ -82,3 +82,12 @@ def test_luxcore_renders_the_lower_hemisphere_as_the_formula_shape():
     rows = (img @ LUM).mean(axis=1)
     pre = (skyf.preetham_sky_latlong(16, (0, 0, 1), 2.2, below_horizon="luxcore") @ LUM).mean(axis=1)
     assert np.all(rows[8:] > 0.8 * rows[7]) and np.all(pre[8:] > 0.8 * pre[7])
+
+
+def test_ground_scale_table():
+    """The measured table on its grid, clamped outside it, never negative."""
+    np.testing.assert_allclose(skyf.luxcore_sky2_ground_scale(3.0, 45.0), (2.197, 2.634, 2.118))
+    np.testing.assert_allclose(skyf.luxcore_sky2_ground_scale(1.0, 95.0), skyf.luxcore_sky2_ground_scale(2.0, 88.0))
+    assert np.all(skyf.LUXCORE_SKY2_GROUND_TO_PREETHAM >= 0.0)
+    mid = skyf.luxcore_sky2_ground_scale(2.5, 0.0)
+    np.testing.assert_allclose(mid, (np.array([0.696, 1.384, 1.424]) + [1.327, 2.267, 3.292]) / 2)

@@ -146,6 +146,24 @@ LUXCORE_SKY2_TO_PREETHAM = np.array([
 ])
 
 
+#: LuxCore ``sky2``'s lower hemisphere (no ``ground.enable``) over ``preetham_sky_rgb``'s
+#: ``below_horizon="luxcore"`` continuation, [turbidity][sun zenith angle] on the sun's grid,
+#: RGB: (E_down / E_up) of sky2 over (E_down / E_up) of the Preetham image, E_up / E_down the
+#: irradiance on a plane facing up / down.  Measured with pyluxcore 2.11.2: a LuxCore
+#: ``environment`` camera (128x64, 4 spp, threads 1) under sky2 alone against the 64-row
+#: Preetham image, both integrated per row with cos x sin weights.  Hosek-Wilkie's RGB fit
+#: evaluated at the horizon's theta is irregular in T (0.7-3.6 at T 2-4; a -0.056 at T 10,
+#: 88 deg set to 0), so this is a table, not a fit.
+LUXCORE_SKY2_GROUND_TO_PREETHAM = np.array([
+    [[0.696, 1.384, 1.424], [1.408, 1.602, 1.229], [1.375, 1.537, 1.154], [1.207, 1.374, 1.099], [1.134, 1.222, 0.989], [1.062, 0.982, 0.656], [0.953, 0.739, 0.323], [0.809, 0.461, 0.039]],
+    [[1.327, 2.267, 3.292], [2.413, 2.820, 2.369], [2.197, 2.634, 2.118], [1.878, 2.228, 1.954], [1.756, 1.905, 1.722], [1.699, 1.477, 1.103], [1.582, 1.091, 0.514], [1.291, 0.677, 0.049]],
+    [[0.713, 2.177, 3.602], [2.079, 2.507, 2.655], [2.026, 2.357, 2.355], [1.739, 2.021, 2.002], [1.593, 1.728, 1.629], [1.580, 1.324, 0.957], [1.494, 0.966, 0.411], [1.185, 0.598, 0.068]],
+    [[0.125, 0.932, 3.550], [1.422, 1.481, 2.307], [1.515, 1.524, 1.918], [1.375, 1.440, 1.505], [1.266, 1.297, 1.120], [1.183, 1.001, 0.591], [1.067, 0.707, 0.266], [0.871, 0.440, 0.104]],
+    [[0.394, 0.741, 1.599], [0.655, 0.735, 1.516], [0.860, 0.959, 1.382], [1.032, 1.124, 1.101], [1.039, 1.055, 0.796], [0.851, 0.749, 0.465], [0.693, 0.507, 0.262], [0.528, 0.308, 0.121]],
+    [[0.240, 0.472, 0.912], [0.541, 0.656, 0.900], [0.672, 0.816, 0.948], [0.772, 0.832, 0.784], [0.690, 0.654, 0.561], [0.440, 0.351, 0.343], [0.268, 0.186, 0.138], [0.112, 0.052, 0.000]]
+])
+
+
 def _bilinear(table, turbidity, zenith_deg, zeniths):
     """Bilinear in (turbidity, zenith angle), clamped to the measured grid."""
     tab = np.asarray(table, dtype=np.float64)
@@ -171,6 +189,18 @@ def luxcore_sky2_scale(turbidity: float, zenith_deg: float) -> tuple:
     integral matches; the two models' angular distributions differ."""
     return tuple(float(v) for v in _bilinear(LUXCORE_SKY2_TO_PREETHAM, turbidity, zenith_deg,
                                              LUXCORE_SKY2_ZENITH_DEG))
+
+
+def luxcore_sky2_ground_scale(turbidity: float, zenith_deg: float) -> tuple:
+    """RGB factors on the lower hemisphere of ``preetham_sky_rgb(..., below_horizon="luxcore")``
+    (after ``sky_tint``, which matches the upper hemisphere's irradiance) that give LuxCore
+    sky2's irradiance on a plane facing down: ``LUXCORE_SKY2_GROUND_TO_PREETHAM`` bilinear in
+    (T, zenith angle), clamped to the grid (T 2-10, 0-88 deg).  Only that integral matches; the
+    lower hemisphere's angular shape is Preetham's continuation (sky2's rises towards the nadir:
+    x1.4 of the horizon's at a zenith sun, Preetham's x1.06).  Error: the table's ~2% (image
+    integration at 64 rows) and the interpolation between irregular grid values."""
+    return tuple(float(v) for v in _bilinear(LUXCORE_SKY2_GROUND_TO_PREETHAM, turbidity, zenith_deg,
+                                             LUXCORE_SUN_ZENITH_DEG))
 
 
 #: Cycles' ``PREETHAM`` sky texture (Blender 5.0.1) renders ``preetham_sky_rgb`` (Y in cd/m^2)

@@ -84,8 +84,15 @@ def _sky(w, wd, sun, up, zenith_deg, turbidity, lux):
                    " (LuxRender 1.x's own sky scale assumed equal)"))
     else:
         note = f"; the {_source(wd) or 'source'} sky's units are not converted (Y in cd/m^2)"
-    ground = ("below the horizon LuxCore sky2's continuation of the horizon's sky, in Preetham's shape"
+    ground = ("below the horizon LuxCore sky2's continuation of the horizon's sky, in Preetham's shape, "
+              "scaled to sky2's measured irradiance on a plane facing down"
               if lux else "no ground below the horizon")
+    if lux:
+        # the lower half: sky2's measured irradiance on a plane facing down (formulas.sky)
+        h = img.shape[0]
+        uv = np.stack(np.meshgrid((np.arange(2 * h) + 0.5) / (2 * h), (np.arange(h) + 0.5) / h), axis=-1)
+        below_up = envmap.uv_to_direction(uv, "blender") @ up < 0.0
+        img[below_up] *= np.asarray(skyf.luxcore_sky2_ground_scale(turbidity, zenith_deg))
     img = (img * tint).astype(np.float32)
     stem = "sky_preetham"
     if w.v4:
