@@ -18,6 +18,7 @@ converter itself says it approximated or dropped), and those that have none say 
 from __future__ import annotations
 
 import fnmatch
+import os
 import math
 from dataclasses import dataclass, field
 from typing import Callable
@@ -64,11 +65,23 @@ def short_above(db):
     return Signature(f"more than {db:g} dB short", lambda r: _num(r, "shortfall_db") > db)
 
 
+#: the text files of a written scene: a LuxCore .cfg names its .scn, a .lxs its .lxm/.lxo
+_SCENE_TEXT = (".cfg", ".scn", ".lxs", ".lxm", ".lxo", ".xml", ".pbrt")
+
+
 def _output_text(row):
+    """The converted scene's text: the output file and the scene text files beside it."""
     path = row.get("output_file") or ""
     try:
         with open(path, errors="replace") as f:
-            return f.read(2_000_000)
+            text = [f.read(2_000_000)]
+        folder = os.path.dirname(path)
+        for name in sorted(os.listdir(folder)):
+            other = os.path.join(folder, name)
+            if other != path and name.lower().endswith(_SCENE_TEXT) and os.path.isfile(other):
+                with open(other, errors="replace") as f:
+                    text.append(f.read(2_000_000))
+        return "\n".join(text)
     except OSError:
         return None
 
@@ -388,78 +401,6 @@ CAUSES: list = [
           fix="LuxCore reader / conductor mapping: measure LuxCore's metal2 microfacet against "
               "Mitsuba's GGX and store the alpha it renders (importers/luxcore/materials.py).",
           partial=True, when=ratio_between(1.03, 1.12)),
-    # mitsuba-writer helper (session 3): measured on the written files (bench --width 64/128,
-    # /tmp/cmp-style copies with one thing changed, rendered by bench/render.py against reference.npy)
-    Cause("*", "mitsuba-3", "sky frame: sunsky without to_world (its zenith is local +Z)",
-          "Mitsuba 3.9.1's sunsky has its zenith on its local +Z (not the scene's +Y): a sunsky written "
-          "with a Y-up sun_direction and no to_world has a zenith sun on its horizon, and the sky renders "
-          "black (the earlier reading \"black with the sun at the zenith\" was this frame).",
-          "a white rectangle facing +Y under sunsky sun_direction (0, 1, 0): irradiance 0 without "
-          "to_world, the zenith sky's (0.20, 0.30, 0.47) with to_world = rotate x -90 (tests/"
-          "test_mitsuba_sky_textures.py); luxcore twosided -> Mitsuba 3 mean x0.35 -> x0.65 with the "
-          "to_world alone (64x48, 32 spp).",
-          fix="exporters/mitsuba/lights.py world(): to_world = object_from_blender(world matrix) (done).",
-          when=all_of(output_has('type="sunsky"'), output_lacks('name="to_world"'))),
-    Cause(("lux1 fullcornell", "luxcore twosided", "luxcore sky*"), "mitsuba-3",
-          "sky and sun in LuxCore units written unscaled (x~1e-5)",
-          "LuxCore's sky2 and sun are in LuxCore's units (a gain-1 sun gives ~1e5 on a white plane); "
-          "Mitsuba 3's sunsky at scale 1 gives ~1-2 (sun) and ~0.1-0.9 (sky).",
-          "lux1 fullcornell at 64 px, 32 spp: 7.46 -> 15.67 dB with sun_scale/sky_scale from "
-          "formulas.sky.mitsuba3_sunsky_scales_for_luxcore (14.07 aligned at 128 px, 64 spp once the "
-          "scaled images are written instead of 0.5; mean still x0.34). The sky part checked: a white "
-          "6x6 floor under LuxCore sky2 alone (T 2.2, zenith) has 14.21e3 luminance irradiance per unit "
-          "gain, the formula 14.26e3; twosided's floor under the sky alone: Mitsuba x0.93-0.97 of LuxCore.",
-          fix="exporters/mitsuba/lights.py _lux_sunsky_units (done).",
-          when=all_of(output_has('type="sunsky"'), output_lacks('name="sky_scale"'))),
-    Cause("luxcore twosided", "mitsuba-[03]*", "sky below the horizon: black in Mitsuba's sunsky",
-          "LuxCore's sky2 renders a bright ground below the horizon; Mitsuba's sunsky is black there. "
-          "The camera sees that ground behind the checker plane (18% of the pixels) and the glossy "
-          "face of the two-sided quad reflects it.",
-          "the Mitsuba 3 render (64x48, 32 spp) with its black background pixels given the reference's "
-          "values: 7.18 -> 11.96 dB (the other pixels alone 11.1; noise floor there 24.7). The 0.6 "
-          "file (valid 0.6: a Y-up sky) is read by Mitsuba 3's upgrade as a Z-up sky: with the 3 "
-          "file's to_world and sky_scale added it renders as the Mitsuba 3 file (6.46 -> 7.18 dB).",
-          kind="renderer", partial=True, when=all_of(output_has('type="sunsky"'), short_above(8.0))),
-    Cause("luxcore alloy", "mitsuba-[03]*", "environment gamma: now baked (linear EXR copy)",
-          "LuxCore's infinite light reads its EXR with gamma 2.2; the Mitsuba writer now writes "
-          "textures/<name>_gamma2.2_linear.exr = x^2.2 (formulas.envmap.apply_image_gamma) for both "
-          "versions, so neither needs a gamma parameter (the 0.6 file loads through Mitsuba 3's upgrade).",
-          "64x85, 32 spp: Mitsuba 3 15.6 -> 22.75 dB (24.95 aligned; floor 32.4), mean x1.79 -> x1.06; "
-          "0.6: render failed -> 22.75.",
-          fix="exporters/mitsuba/lights.py _gamma_baked (done).",
-          when=all_of(output_has('type="envmap"'), output_lacks('_linear.exr'))),
-    Cause("lux1 26path", "mitsuba-*", "LuxRender shinymetal read as one conductor (Kr as its tint)",
-          "the LuxRender reader reads shinymetal (a Blinn glossy lobe with Fresnel from Ks plus a "
-          "mirror lobe from Kr, materials/shinymetal.cpp) as one rough conductor with eta/k from Ks and "
-          "specular_reflectance Kr: 0.6 x 0.4 where LuxRender reflects about Ks + Kr.",
-          "the written Mitsuba 3 file (128 px, 64 spp) with material_4 as a blendbsdf (weight 0.4) of a "
-          "GGX roughconductor `none` x (1, 1, 0) at alpha 0.34 and a conductor `none` x (1, 1, 0) (the "
-          "two lobes as bench/lxs_fixups.py renders the source): 22.25 -> 24.54 dB aligned (floor "
-          "24.80), mean x0.966 -> x1.007.",
-          fix="importers/luxrender/materials.py shinymetal: a canonical mix of the two lobes (as "
-              "lxs_fixups 13), for every target.",
-          when=warned("shinymetal 'material_4' read as conductor")),
-    Cause("luxcore simple-mat", "mitsuba-3", "image alpha channel read as RGB (mix amount)",
-          "mixmat's amount is `imagemap_alpha` (LuxCore imagemap `channel = alpha`): the Mitsuba "
-          "writer writes the bitmap without the channel, so Mitsuba weighs the blend by the image's "
-          "RGB (nearly white, mean 249/255) instead of its alpha.",
-          "the written file with imagemap_alpha pointing at an EXR of rgba.png's alpha: 18.49 -> "
-          "18.97 dB aligned (64x48, 32 spp; floor 21.35). Not the cause: the pixel filter (box 17.73, "
-          "gaussian stddev 0.3 18.14, tent 18.33, as written 18.49); path depth 5 instead of 7 "
-          "(LuxCore's diffuse cap 4): 18.94.",
-          fix="exporters/mitsuba/textures.py image: a texture with canonical `channel` written as a "
-              "single-channel copy of the image (needs a PNG reader in core).",
-          partial=True, when=output_has('id="imagemap_alpha"')),
-    Cause("luxcore bump-proc", "mitsuba-*", "baked bump weaker than LuxCore's (fine fbm octaves)",
-          "the fbm bump baked at 512 px (exporters/bake.py) darkens the surfaces less than LuxCore's "
-          "own fbm bump: the texels lose the octaves finer than 1/512 of the uv square, which carry "
-          "most of the gradient.",
-          "the written Mitsuba 3 file (128x96, 64 spp): mean x1.14 of the reference, 31.37 dB aligned "
-          "(floor 34.93); both bumpmaps at scale 1.3: x0.96, 31.75 dB; 1.6: x0.82, 29.70; the white "
-          "floor's bump off: x1.82, 22.77 (the red object's off: 29.80).",
-          fix="exporters/bake.py: a higher default resolution for bump heights, or a "
-              "gradient-preserving (box-filtered derivative) bake; see the bake_resolution knob.",
-          partial=True, when=all_of(warned("baked at 512 px"), ratio_between(1.05, 1.3))),
     # mitsuba-writer helper (session 3): measured on the written files (bench --width 64/128,
     # /tmp/cmp-style copies with one thing changed, rendered by bench/render.py against reference.npy)
     Cause("*", "mitsuba-3", "sky frame: sunsky without to_world (its zenith is local +Z)",
@@ -918,11 +859,6 @@ RULED_OUT: list = [
              "the sky model, now measured and fixed in part: LuxCore's sky2 is the Hosek-Wilkie model, "
              "shown by Cycles' Preetham sky it renders 21.71 dB aligned (mean x0.89), by Cycles' "
              "Hosek-Wilkie sky at the measured scale 26.19 (mean x0.98; floor 29.25)"),
-    # mitsuba-writer helper (session 3)
-    RuledOut("lux1 fullcornell", "mitsuba-3",
-             "the sun: the written file with sun_scale 0 renders 14.26 dB against 14.03 as written "
-             "(64 px, 32 spp; the sun is 13% of the reference's mean); 91% of the reference's pixels "
-             "are above 1 (clipped in 8 bits)"),
     # mitsuba-writer helper (session 3)
     RuledOut("lux1 fullcornell", "mitsuba-3",
              "the sun: the written file with sun_scale 0 renders 14.26 dB against 14.03 as written "
