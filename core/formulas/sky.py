@@ -303,3 +303,23 @@ def mitsuba3_sunsky_scales_for_luxcore(turbidity: float, zenith_deg: float) -> t
     lux_sun = np.asarray(luxcore_sun_irradiance(tb, zen))
     lux_sky = preetham_horizontal_irradiance(tb, zen) * np.asarray(luxcore_sky2_scale(tb, zen))
     return luminance(lux_sun) / luminance(mi_sun), luminance(lux_sky) / luminance(mi_sky)
+
+
+def sky_world_latlong(height: int, sun, up, turbidity: float, color_rgb, scale: float,
+                      luxcore_units: bool) -> np.ndarray:
+    """(height, 2 height, 3) float32 Blender-frame lat-long image of a canonical sky world's
+    sky (no sun): ``preetham_sky_latlong`` x ``sky_tint``; for a LuxCore/LuxRender source
+    (``luxcore_units``) the lower hemisphere is LuxCore sky2's (``below_horizon="luxcore"``
+    times ``luxcore_sky2_ground_scale``), else black.  ``sun``/``up`` unit vectors (Blender
+    frame).  Domain and bound as those functions."""
+    sun = np.asarray(sun, dtype=np.float64)
+    up = np.asarray(up, dtype=np.float64)
+    zenith_deg = math.degrees(math.acos(float(np.clip(sun @ up, -1.0, 1.0))))
+    img = preetham_sky_latlong(height, sun, turbidity, up,
+                               below_horizon="luxcore" if luxcore_units else "black").astype(np.float64)
+    if luxcore_units:
+        h = img.shape[0]
+        uv = np.stack(np.meshgrid((np.arange(2 * h) + 0.5) / (2 * h), (np.arange(h) + 0.5) / h), axis=-1)
+        below = envmap.uv_to_direction(uv, "blender") @ up < 0.0
+        img[below] *= np.asarray(luxcore_sky2_ground_scale(turbidity, zenith_deg))
+    return (img * sky_tint(color_rgb, scale, turbidity, zenith_deg, luxcore_units)).astype(np.float32)

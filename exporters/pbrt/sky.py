@@ -69,14 +69,8 @@ def _sky(w, wd, sun, up, zenith_deg, turbidity, lux):
     res = w.options.get("envmap_resolution")
     height = int(res or 256)
     # LuxCore sky2 (and an .lxs sky, which LuxCore renders as sky2) lights the lower hemisphere
-    # with the horizon's sky (formulas.sky.preetham_sky_rgb below_horizon="luxcore")
-    below = "luxcore" if lux else "black"
-    img = skyf.preetham_sky_latlong(height, sun, turbidity, up, below_horizon=below).astype(np.float64)
-    # lux: scaled to LuxCore sky2's measured irradiance on a horizontal plane (formulas.sky):
-    # sky2 is Hosek-Wilkie, so only that integral matches; LuxRender 1.x sky/sunsky is
-    # Preetham (this very shape) in units not measured here: pyluxcore renders an .lxs
-    # sky as sky2 and LuxCore's sun table serves both, which keeps the sun:sky ratio.
-    tint = skyf.sky_tint(_rgb(wd.color), float(wd.scale), turbidity, zenith_deg, lux)
+    # with the horizon's sky (formulas.sky.sky_world_latlong)
+    img = skyf.sky_world_latlong(height, sun, up, turbidity, _rgb(wd.color), float(wd.scale), lux)
     note = ""
     if lux:
         note = ("; scaled to LuxCore sky2's measured irradiance on a horizontal plane"
@@ -87,13 +81,6 @@ def _sky(w, wd, sun, up, zenith_deg, turbidity, lux):
     ground = ("below the horizon LuxCore sky2's continuation of the horizon's sky, in Preetham's shape, "
               "scaled to sky2's measured irradiance on a plane facing down"
               if lux else "no ground below the horizon")
-    if lux:
-        # the lower half: sky2's measured irradiance on a plane facing down (formulas.sky)
-        h = img.shape[0]
-        uv = np.stack(np.meshgrid((np.arange(2 * h) + 0.5) / (2 * h), (np.arange(h) + 0.5) / h), axis=-1)
-        below_up = envmap.uv_to_direction(uv, "blender") @ up < 0.0
-        img[below_up] *= np.asarray(skyf.luxcore_sky2_ground_scale(turbidity, zenith_deg))
-    img = (img * tint).astype(np.float32)
     stem = "sky_preetham"
     if w.v4:
         out = envmap.latlong_to_equal_area(img, int(res or 256))
