@@ -91,3 +91,52 @@ def test_ground_scale_table():
     assert np.all(skyf.LUXCORE_SKY2_GROUND_TO_PREETHAM >= 0.0)
     mid = skyf.luxcore_sky2_ground_scale(2.5, 0.0)
     np.testing.assert_allclose(mid, (np.array([0.696, 1.384, 1.424]) + [1.327, 2.267, 3.292]) / 2)
+
+
+def test_mitsuba3_writes_a_luxcore_sky_as_the_baked_envmap(tmp_path):
+    """Mitsuba 3: the same baked image as an envmap (sunsky has no ground), so the 'not written'
+    warning is gone; Mitsuba 0.6 keeps its sunsky and the warning."""
+    from pbr_bridge.exporters.mitsuba import writer as mwriter
+    r = Report()
+    scene = reader.read(scene_path("luxcore", "scenes", "twosided", "twosided.cfg"), r, {})
+    w = Report()
+    files = mwriter.write(scene, str(tmp_path / "s.xml"), w, {"target": "mitsuba-3", "envmap_resolution": 32})
+    text = open(tmp_path / "s.xml").read()
+    assert 'type="envmap"' in text and 'type="sunsky"' not in text
+    pfm = [f for f in files if f.endswith(".pfm")]
+    img = _read_pfm(pfm[0]) @ LUM
+    assert img[16:].mean() > 0.8 * img[:16].mean() > 0
+    assert not any("below the horizon (its ground) is not written" in x.message for x in w.warnings)
+    w6 = Report()
+    mwriter.write(scene, str(tmp_path / "s6.xml"), w6, {"target": "mitsuba-0.6"})
+    assert 'type="sunsky"' in open(tmp_path / "s6.xml").read()
+
+
+def test_mitsuba3_renders_the_envmap_sky_like_luxcore(tmp_path):
+    """A white floor under the twosided sky alone: Mitsuba 3's export within 15% of LuxCore's
+    mean (the floor sees the upper hemisphere, matched by the sky2 irradiance table)."""
+    import render
+    (tmp_path / "f.scn").write_text(
+        'scene.camera.lookat.orig = 0 -3 2\nscene.camera.lookat.target = 0 0 0\nscene.camera.up = 0 0 1\n'
+        'scene.camera.fieldofview = 30\n'
+        'scene.lights.sky.type = "sky2"\nscene.lights.sky.gain = 0.00008 0.00008 0.00008\n'
+        'scene.materials.white.type = "matte"\nscene.materials.white.kd = 0.5 0.5 0.5\n'
+        'scene.shapes.floor.type = "mesh"\nscene.shapes.floor.ply = "floor.ply"\n'
+        'scene.objects.floor.material = "white"\nscene.objects.floor.shape = "floor"\n')
+    (tmp_path / "floor.ply").write_text(
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+        "-3 -3 0\n3 -3 0\n3 3 0\n-3 3 0\n3 0 1 2\n3 0 2 3\n")
+    (tmp_path / "f.cfg").write_text('scene.file = "f.scn"\nfilm.width = 16\nfilm.height = 16\n'
+                                    'path.pathdepth.total = 1\n')
+    ref = render.render_file(str(tmp_path / "f.cfg"), "luxcore", 16, 16, 16, seed=0, threads=1)
+    from pbr_bridge.exporters.mitsuba import writer as mwriter
+    scene = reader.read(str(tmp_path / "f.cfg"), Report(), {})
+    out = tmp_path / "mi" / "s.xml"
+    out.parent.mkdir()
+    mwriter.write(scene, str(out), Report(), {"target": "mitsuba-3", "envmap_resolution": 64})
+    got = render.render_file(str(out), "mitsuba", 16, 16, 16, seed=0)
+    c = slice(5, 11)
+    ratio = float((got[c, c] @ LUM).mean() / (ref[c, c] @ LUM).mean())
+    print("floor ratio", ratio)
+    assert 0.85 < ratio < 1.15, ratio

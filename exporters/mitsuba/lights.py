@@ -163,6 +163,51 @@ class LightsMixin:
                                         f"{gamma:g}: written linearised (x^{gamma:g}) as {rel} (no gamma parameter)")
         return rel
 
+    def _lux_sky_envmap(self, w, root):
+        """A LuxCore/LuxRender sky for Mitsuba 3 as an ``envmap`` of the image the pbrt writer
+        bakes (formulas.sky.sky_world_latlong: Preetham in LuxCore sky2's measured units, and
+        sky2's lower hemisphere, which sunsky leaves black); a sun_sky's sun as a sunsky with
+        sky_scale 0 beside it.  Measured on luxcore twosided -> mitsuba-3 (bench/explanations.py)."""
+        o, p = self.out, w.params
+        sun, up, zenith_deg = skyf.sun_and_zenith(p.get("sun_direction"), w.matrix)
+        turbidity = float(p.get("turbidity", 2.2))
+        height = int(self.options.get("envmap_resolution") or 256)
+        color = w.color if isinstance(w.color, tuple) else (w.color if isinstance(w.color, (int, float))
+                                                             else None)
+        if color is None:
+            color = (1.0, 1.0, 1.0)
+            self.warn("approximated-light", "sky colour that is not an RGB triple taken as white")
+        rgb = np.broadcast_to(np.asarray(color, dtype=np.float64), (3,))
+        img = skyf.sky_world_latlong(height, sun, up, turbidity, rgb, float(w.scale), True)
+        rel = "textures/sky_preetham_latlong.pfm"
+        path = os.path.join(self.dir, *rel.split("/"))
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        envf.write_pfm(path, img)
+        self.files.append(path)
+        model = p.get("sky_type") or p.get("light_type") or w.kind
+        self.warn("approximated-light", f"{model} sky written as a Mitsuba 3 envmap of a {2 * height}x{height} "
+                  f"image of the Preetham et al. 1999 sky (T={turbidity:g}) scaled to LuxCore sky2's measured "
+                  "irradiance, with sky2's lower hemisphere (formulas.sky.sky_world_latlong): " + rel)
+        e = o.obj("emitter", "envmap")
+        e.add(o.string("filename", rel))
+        e.add(o.transform("to_world", envf.mitsuba_from_blender(np.eye(4))))   # image in the world frame
+        if w.kind == "sun_sky":
+            # Mitsuba 3 takes one environment emitter (a sunsky beside the envmap is rejected):
+            # the sun as a directional light of LuxCore's measured sun irradiance, as for pbrt
+            sun_t = float(p.get("sun_turbidity", turbidity))
+            sc = p.get("sun_color", 1.0)
+            sc = np.broadcast_to(np.asarray(sc if isinstance(sc, (tuple, int, float)) else 1.0, float), (3,))
+            irr = skyf.sun_irradiance(sc, float(w.scale) * float(p.get("sun_gain", 1.0)), sun_t, zenith_deg)
+            sun_e = o.obj("emitter", "directional")
+            d = -np.asarray(frames.point_from_blender(sun, "mitsuba"), dtype=np.float64)
+            sun_e.add(E("vector", {"name": "direction", "x": num(d[0]), "y": num(d[1]), "z": num(d[2])}))
+            sun_e.add(self.emit_color("irradiance", tuple(float(x) for x in irr)))
+            self.warn("approximated-light", "sun of the sun_sky world written as a Mitsuba 3 directional light "
+                      "(no disk) of LuxCore's measured sun irradiance (formulas.sky.luxcore_sun_irradiance, "
+                      f"T={sun_t:g}, zenith {zenith_deg:.1f} deg)")
+            root.add(sun_e)
+        return e
+
     def _lux_sunsky_units(self, w, params):
         """A LuxRender/LuxCore sky (and sun) in Mitsuba 3 units: sun_scale and sky_scale from
         the measured irradiance ratios (formulas.sky.mitsuba3_sunsky_scales_for_luxcore),
@@ -226,6 +271,9 @@ class LightsMixin:
             elif baked is None and gamma is not None and float(gamma) != 1.0:
                 self.warn("approximated-light", f"environment image gamma {float(gamma):g} not applied "
                                                 "(Mitsuba 3's envmap has no gamma)")
+        elif w.kind in ("sky", "sun_sky") and self.v3 and w.source is not None \
+                and w.source.format.startswith("lux"):
+            e = self._lux_sky_envmap(w, root)
         elif w.kind in ("sky", "sun_sky"):
             # 0.6 too writes a sky as sunsky with sunScale 0 (0.6's sunsky is its sun + sky, the
             # same parameters): exact in 0.6, and mitsuba 3's upgrade step has no "sky" plugin
