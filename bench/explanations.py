@@ -797,6 +797,36 @@ CAUSES: list = [
               "Glossy layer over the base instead of the Principled coat).",
           partial=True, when=all_of(warned("coloured ks"), short_above(1.0))),
 
+    # sky-ground helper (session 3): LuxCore sky2's lower hemisphere now baked (commits dcc6085,
+    # 6c60c67, 1f50ea9); bench --no-knobs, 128 px, 64 spp, into /tmp/skyg-bench*
+    Cause(("luxcore twosided", "lux1 fullcornell"), "pbrt-v*",
+          "sky2's lower hemisphere: baked, in Preetham's shape scaled to sky2's downward irradiance",
+          "LuxCore sky2 without ground.enable (its default) gives a direction below the horizon the sky "
+          "formula with cos theta clamped to 0 and its true angle to the sun (sky2light.cpp "
+          "ComputeSkyRadiance / ComputeRadiance; ground.enable gives ground.color x the zenith's Y "
+          "instead, not read). The baked image now carries that continuation for a LuxCore/LuxRender "
+          "sky, scaled per channel to sky2's irradiance on a plane facing down (formulas.sky."
+          "LUXCORE_SKY2_GROUND_TO_PREETHAM, measured with a LuxCore environment camera). What remains: "
+          "both hemispheres' angular shapes are Preetham's (sky2's lower rows rise to x1.4 of the "
+          "horizon's towards the nadir at a zenith sun, Preetham's to x1.06; zenith/horizon 0.24 vs 0.36 "
+          "at 45 deg).",
+          "luxcore twosided -> pbrt-v3 7.52 -> 20.48 dB aligned (continuation alone) -> 22.33 (scaled; "
+          "floor 29.25; the horizon-row fill was 20.74); lux1 fullcornell -> pbrt-v3 13.66 -> 16.22 -> "
+          "16.32 (floor 23.09; the horizon-row fill 16.81: the rest of fullcornell is not this shape alone).",
+          kind="renderer", partial=True,
+          when=all_of(warned("LuxCore sky2's continuation of the horizon's sky"), short_above(1.0))),
+    Cause(("luxcore twosided", "lux1 fullcornell"), "mitsuba-3",
+          "LuxCore sky as an envmap of the baked image (sky2's lower hemisphere written)",
+          "the Mitsuba 3 writer writes a LuxCore/LuxRender sky as an envmap of the pbrt writer's baked "
+          "image (formulas.sky.sky_world_latlong) instead of sunsky, which is black below the horizon; a "
+          "sun_sky's sun as a directional light of LuxCore's measured sun (Mitsuba 3 takes one environment "
+          "emitter). Remaining: the Preetham shape of both hemispheres, as for pbrt (entry above).",
+          "luxcore twosided -> mitsuba-3 7.60 -> 26.71 dB aligned (floor 29.25); lux1 fullcornell -> "
+          "mitsuba-3 14.75 -> 16.27 (floor 23.09); a white floor under twosided's sky alone (16 px, 16 spp): "
+          "Mitsuba x1.02 of LuxCore (tests/test_sky_ground_luxcore.py).",
+          kind="renderer", partial=True,
+          when=all_of(warned("with sky2's lower hemisphere"), short_above(1.0))),
+
 ]
 
 
