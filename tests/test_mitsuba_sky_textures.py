@@ -56,9 +56,10 @@ def test_mitsuba3_sky_zenith_is_local_z_so_an_upright_sky_gets_a_to_world(tmp_pa
     assert luminance(lit) > 0.05 and luminance(_plane_radiance(mi, bare)) < 1e-6
 
 
-def test_luxcore_sky_scaled_to_luxcore_units(tmp_path):
-    """A LuxCore sky2 (gain 0.5) as Mitsuba 3 sunsky: sky_scale = the measured ratio x gain, and the
-    rendered irradiance matches LuxCore sky2's (Preetham x luxcore_sky2_scale) x gain."""
+def test_luxcore_sky_is_an_envmap_in_luxcore_units(tmp_path):
+    """A LuxCore sky2 (gain 0.5) to Mitsuba 3: an envmap of the baked image (not sunsky, which is
+    black below the horizon), whose upper hemisphere gives a horizontal plane LuxCore sky2's
+    irradiance (Preetham x luxcore_sky2_scale) x gain."""
     mi = _mi()
     zen = 30.0
     d = (math.sin(math.radians(zen)), 0.0, math.cos(math.radians(zen)))
@@ -68,10 +69,8 @@ def test_luxcore_sky_scaled_to_luxcore_units(tmp_path):
     r = Report()
     writer.write(s, str(out), r, {"target": "mitsuba-3"})
     em = _emitter_xml(out.read_text())
-    _, k_sky = skyf.mitsuba3_sunsky_scales_for_luxcore(2.0, zen)
-    assert f'name="sky_scale" value="{0.5 * k_sky!r}"' in em or abs(
-        float(em.split('name="sky_scale" value="')[1].split('"')[0]) - 0.5 * k_sky) < 1e-6 * k_sky
-    assert any("LuxCore units" in w.message for w in r.warnings)
+    assert 'type="envmap"' in em and 'type="sunsky"' not in em
+    mi.Thread.thread().file_resolver().prepend(str(tmp_path))      # the envmap's relative name
     e = math.pi * luminance(_plane_radiance(mi, em))
     lux = skyf.preetham_horizontal_irradiance(2.0, zen) * np.asarray(skyf.luxcore_sky2_scale(2.0, zen))
     assert e == pytest.approx(0.5 * luminance(lux), rel=0.05)

@@ -96,10 +96,14 @@ def test_sun_sky_world_becomes_distant_sun_and_sky_image(tmp_path, target):
     assert codes.count("approximated-light") == 2 and "unsupported-feature" not in codes
     if target == "pbrt-v3":
         # the sky's brightest texel is circumsolar: back in the Blender world it points at the sun
+        # (above the horizon: a LuxCore sky's lower hemisphere is the horizon's sky, as bright)
         img = envmap.read_pfm(back.world.filename)
-        d = envmap.brightest_direction_latlong(img, "blender")
         m = np.asarray(back.world.matrix, float) if back.world.matrix is not None else np.eye(4)
-        d = m[:3, :3] @ d
+        h, w = img.shape[:2]
+        uv = np.stack(np.meshgrid((np.arange(w) + 0.5) / w, (np.arange(h) + 0.5) / h), axis=-1)
+        dirs = envmap.uv_to_direction(uv, "blender") @ m[:3, :3].T
+        lum = np.where(dirs[..., 2] > 0, img.sum(axis=2), -np.inf)
+        d = dirs.reshape(-1, 3)[int(np.argmax(lum))]
         assert np.arccos(np.clip(d @ sun, -1, 1)) < 2 * np.pi / img.shape[1] * 1.5
 
 
@@ -182,7 +186,10 @@ def test_v4_equal_area_sky_keeps_the_sun_side(tmp_path):
     back = reader.read(files[0], Report(), {})
     assert back.world.params.get("parameterization") == "equal-area"
     square = envmap.read_pfm(back.world.filename)
-    d_light = envmap.brightest_direction_equal_area(square)             # pbrt light frame
-    d_equirect = envmap.ENV_FROM_BLENDER["pbrt"].T @ d_light            # Blender equirect frame
-    d = np.asarray(back.world.matrix, float)[:3, :3] @ d_equirect
+    n = square.shape[0]
+    d_light = envmap.equal_area_texel_directions(n).reshape(-1, 3)      # pbrt light frame
+    dirs = (d_light @ envmap.ENV_FROM_BLENDER["pbrt"]) @ np.asarray(back.world.matrix, float)[:3, :3].T
+    # above the horizon (a LuxCore sky's lower hemisphere is the horizon's sky, as bright)
+    lum = np.where(dirs[:, 2] > 0, square.reshape(n * n, -1).sum(axis=1), -np.inf)
+    d = dirs[int(np.argmax(lum))]
     assert np.degrees(np.arccos(np.clip(d @ sun, -1, 1))) < 4.0

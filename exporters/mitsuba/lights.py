@@ -29,18 +29,6 @@ _SUNSKY_V06 = {"turbidity", "albedo", "year", "month", "day", "hour", "minute", 
                "sun_radius_scale", "extend", "matrix"}
 
 
-def _lum(color, tinted: list, what: str) -> float:
-    """A colour's luminance; a colour that is not grey is noted in ``tinted``."""
-    if isinstance(color, (int, float)):
-        return float(color)
-    if isinstance(color, (tuple, list)) and len(color) == 3 and all(isinstance(c, (int, float)) for c in color):
-        if max(color) != min(color):
-            tinted.append(what)
-        return luminance(color)
-    tinted.append(what + " (not an RGB value: 1 used)")
-    return 1.0
-
-
 def _m(matrix):
     return np.eye(4) if matrix is None else matrix
 
@@ -208,30 +196,6 @@ class LightsMixin:
             root.add(sun_e)
         return e
 
-    def _lux_sunsky_units(self, w, params):
-        """A LuxRender/LuxCore sky (and sun) in Mitsuba 3 units: sun_scale and sky_scale from
-        the measured irradiance ratios (formulas.sky.mitsuba3_sunsky_scales_for_luxcore),
-        times the world's gains (LuxRender sunsky ``gain`` = World.scale, LuxCore sky
-        ``gain`` = World.color, the sun's ``sun_gain``/``sun_color``); Mitsuba's scales are
-        floats, so colours are carried as their luminance (warned)."""
-        p = w.params
-        sun, _, zenith_deg = skyf.sun_and_zenith(p.get("sun_direction"), w.matrix)
-        turbidity = float(p.get("turbidity", 2.2))
-        k_sun, k_sky = skyf.mitsuba3_sunsky_scales_for_luxcore(float(p.get("sun_turbidity", turbidity)),
-                                                                zenith_deg)
-        _, k_sky = skyf.mitsuba3_sunsky_scales_for_luxcore(turbidity, zenith_deg)
-        tinted = []
-        sky_gain = float(w.scale) * _lum(w.color, tinted, "sky colour")
-        params["sky_scale"] = float(params.get("sky_scale", 1.0)) * k_sky * sky_gain
-        if w.kind == "sun_sky":
-            sun_gain = float(w.scale) * float(p.get("sun_gain", 1.0)) * _lum(p.get("sun_color", 1.0), tinted,
-                                                                             "sun colour")
-            params["sun_scale"] = float(params.get("sun_scale", 1.0)) * k_sun * sun_gain
-        self.warn("approximated-light", f"{p.get('sky_type') or p.get('light_type') or w.kind} sky in LuxCore "
-                  f"units written as Mitsuba 3 sunsky scaled to LuxCore's measured irradiances (T={turbidity:g}, "
-                  f"zenith {zenith_deg:.1f} deg, formulas.sky.mitsuba3_sunsky_scales_for_luxcore)"
-                  + (f"; {', '.join(tinted)} carried as luminance" if tinted else ""))
-
     def _sky_params(self, e, params):
         o = self.out
         for k, v in sorted(params.items()):
@@ -290,8 +254,6 @@ class LightsMixin:
                 # Mitsuba 3's sky has its zenith on local +Z (measured, formulas.sky.MITSUBA3_SKY):
                 # the Blender frame itself, so to_world is the world matrix taken to Mitsuba's frame
                 params.setdefault("matrix", tuple(np.asarray(_m(w.matrix), float).ravel()))
-                if w.source is not None and w.source.format.startswith("lux"):
-                    self._lux_sunsky_units(w, params)
             if w.source is not None and w.source.format == "luxcore" and w.params.get("sky_type") == "sky2":
                 # measured (bench/explanations.py, luxcore twosided): sky2 lights the lower
                 # hemisphere too (a LuxCore environment camera, zenith sun, T 2.2: 1.3-1.8x the zenith's
