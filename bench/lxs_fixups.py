@@ -36,6 +36,10 @@ The defects (../shared/notes/RENDERERS.md, checked here on the lux1-* scenes) an
    Ks / (1 - a) and the Blinn roughness as GGX (formulas.roughness: blinn_exponent_to_alpha,
    beckmann_to_ggx_alpha) and a ``mirror`` with kr Kr / a: each lobe's normal-incidence
    reflectance is kept; the Fresnel rise of the mirror lobe toward grazing is not (approximation).
+14. ``loopsubdiv`` gives no geometry (the shape is dropped: killeroo-simple's kangaroos vanished,
+   16.6 dB): replaced in the flattened copy by the ``trianglemesh`` LuxRender 1.x computes
+   (shapes/loopsubdiv.cpp applies pbrt's rules and limit push: formulas.subdivision, pbrt
+   scheme, with its limit normals as ``N``).
 Not a defect but LuxRender 1.x semantics that ParseLXS keeps: an area light without
 ``"float power"``/``"float efficacy"`` is normalised to 100 W x 17 lm/W over its area
 (LuxRender's AreaLight: gain *= power * efficacy / (area * pi * Y(L)) when both are > 0).
@@ -135,6 +139,21 @@ def _mesh_statement(pts, tris):
             '"point P"', "[", fmt(pts), "]"]
 
 
+def _loop_subdivided(p):
+    """Fix-up 14: a loopsubdiv's refined mesh as a trianglemesh with its limit normals."""
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    import _loader
+    _loader.load()
+    from pbr_bridge.core.formulas.subdivision import loop_subdivide
+    pts = np.array([float(x) for x in p["P"]]).reshape(-1, 3)
+    tris = np.array([int(x) for x in p["indices"]]).reshape(-1, 3)
+    pos, tri, normals, _ = loop_subdivide(pts, tris, int(_num(p, "nlevels", 3)), "pbrt")
+    out = _mesh_statement(pos, tri)
+    if normals is not None:
+        out += ['"normal N"', "[", " ".join(f"{x:.7g}" for x in np.asarray(normals).ravel()), "]"]
+    return out
+
+
 #: LuxRender 1.x metal presets; any other ``"string name"`` is an .nk file (LuxRender's metal)
 _METAL_PRESETS = {"amorphous carbon", "silver", "gold", "copper", "aluminium"}
 
@@ -229,6 +248,9 @@ def rewrite(path):
             if kind == "disk":
                 out += _mesh_statement(*_disk_mesh(_num(p, "radius", 1.0), _num(p, "height", 0.0),
                                                    _num(p, "innerradius", 0.0)))
+                continue
+            if kind == "loopsubdiv" and "P" in p and "indices" in p:
+                out += _loop_subdivided(p)
                 continue
         out.append(kw)
         out.extend(args)

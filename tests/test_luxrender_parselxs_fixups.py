@@ -67,3 +67,15 @@ WorldEnd
     s, m = _centre(tmp_path / "s.lxs"), _centre(tmp_path / "m.lxs")
     assert s[2] < 0.02 and 0.85 < s[0] < 1.05, s          # grey matte: 0.9 in every channel
     assert np.allclose(m, 0.5, atol=0.03), m               # the mirror lobe alone: Kr
+
+
+def test_loopsubdiv_is_rendered_as_its_refined_mesh(tmp_path):
+    """Fix-up 14: ParseLXS drops a loopsubdiv (killeroo-simple's kangaroos vanished); the harness
+    gives it the mesh LuxRender 1.x computes (pbrt's rules and limit push)."""
+    octa = ('"integer indices" [0 2 4 2 1 4 1 3 4 3 0 4 2 0 5 1 2 5 3 1 5 0 3 5] '
+            '"point P" [1 0 0 -1 0 0 0 1 0 0 -1 0 0 0 1 0 0 -1]')
+    body = HEAD.format(filter="") + 'MakeNamedMaterial "w" "string type" ["matte"] "color Kd" [0.8 0.1 0.1]\n' \
+        'NamedMaterial "w"\nShape "loopsubdiv" "integer nlevels" [2] ' + octa + "\nWorldEnd\n"
+    (tmp_path / "s.lxs").write_text(body)
+    c = _centre(tmp_path / "s.lxs")
+    assert c[0] > 3 * c[1] and c[0] > 0.2, c      # the red surface, not the white background
