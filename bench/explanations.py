@@ -398,8 +398,9 @@ CAUSES: list = [
           "square root of LuxCore's 0.1) instead of 0.316: 25.47 -> 27.53 dB aligned, mean x1.081 -> "
           "x1.036; roughness 0.1: 23.05 (floor 36.41). The rest (the matte/metal mix half, 1.4-2.3x "
           "as bright in its lower blocks) is not measured.",
-          fix="LuxCore reader / conductor mapping: measure LuxCore's metal2 microfacet against "
-              "Mitsuba's GGX and store the alpha it renders (importers/luxcore/materials.py).",
+          fix="not the roughness convention: LuxCore's metal2 alpha is uroughness itself (a metal2 "
+              "sphere at u 0.1 is 40.57 dB from Mitsuba's GGX alpha 0.1; RuledOut below), so the "
+              "sharper lobe is Cycles' Metallic BSDF at that alpha against LuxCore's; not measured further.",
           partial=True, when=ratio_between(1.03, 1.12)),
     # mitsuba-writer helper (session 3): measured on the written files (bench --width 64/128,
     # /tmp/cmp-style copies with one thing changed, rendered by bench/render.py against reference.npy)
@@ -488,7 +489,7 @@ CAUSES: list = [
           fix="importers/luxcore/materials.py glossy2: without `index`, int_ior from ks "
               "((1 + sqrt(F0)) / (1 - sqrt(F0)), grey ks) and no specular_reflectance; a coloured ks needs a "
               "tinted coat (warned).",
-          partial=True, when=all_of(warned("glossy2"), short_above(1.0))),
+          partial=True, when=all_of(warned("glossy2"), short_above(1.5))),   # fixed: 3.06 -> 1.05 dB short
     # --- pbrt-v3 helper (session 3) --------------------------------------------------------------------
     Cause("veach-mis (mitsuba3)", "pbrt-v3",
           "Beckmann lobes and the specular_reflectance factor approximated (pbrt has neither)",
