@@ -16,7 +16,7 @@ import numpy as np
 from ...core.formulas import envmap as envf
 from ...core.formulas import frames
 from ...core.formulas import sky as skyf
-from ...core.formulas.lights import luminance
+from ...core.formulas import spectra
 from ...core.scene import TextureRef
 from ...importers.pbrt.envimage import linearised_copy
 from .xmlout import E, num, record_element
@@ -151,6 +151,16 @@ class LightsMixin:
                                         f"{gamma:g}: written linearised (x^{gamma:g}) as {rel} (no gamma parameter)")
         return rel
 
+    def _sky_rgb(self, value, what: str) -> np.ndarray:
+        """A sky or sun colour as linear RGB by the rule every writer uses (spectra.to_rgb,
+        emission: a float is grey, a spectrum its colour, as the pbrt writer's sky); a texture
+        has no constant colour: white, warned."""
+        try:
+            return np.asarray(spectra.to_rgb(value, "emission"), dtype=np.float64)
+        except (TypeError, KeyError):
+            self.warn("approximated-light", f"{what} that is not a constant colour taken as white")
+            return np.ones(3)
+
     def _lux_sky_envmap(self, w, root):
         """A LuxCore/LuxRender sky for Mitsuba 3 as an ``envmap`` of the image the pbrt writer
         bakes (formulas.sky.sky_world_latlong: Preetham in LuxCore sky2's measured units, and
@@ -160,13 +170,8 @@ class LightsMixin:
         sun, up, zenith_deg = skyf.sun_and_zenith(p.get("sun_direction"), w.matrix)
         turbidity = float(p.get("turbidity", 2.2))
         height = int(self.options.get("envmap_resolution") or 256)
-        color = w.color if isinstance(w.color, tuple) else (w.color if isinstance(w.color, (int, float))
-                                                             else None)
-        if color is None:
-            color = (1.0, 1.0, 1.0)
-            self.warn("approximated-light", "sky colour that is not an RGB triple taken as white")
-        rgb = np.broadcast_to(np.asarray(color, dtype=np.float64), (3,))
-        img = skyf.sky_world_latlong(height, sun, up, turbidity, rgb, float(w.scale), True)
+        img = skyf.sky_world_latlong(height, sun, up, turbidity, self._sky_rgb(w.color, "sky colour"),
+                                     float(w.scale), True)
         rel = "textures/sky_preetham_latlong.pfm"
         path = os.path.join(self.dir, *rel.split("/"))
         os.makedirs(os.path.dirname(path), exist_ok=True)
@@ -183,8 +188,7 @@ class LightsMixin:
             # Mitsuba 3 takes one environment emitter (a sunsky beside the envmap is rejected):
             # the sun as a directional light of LuxCore's measured sun irradiance, as for pbrt
             sun_t = float(p.get("sun_turbidity", turbidity))
-            sc = p.get("sun_color", 1.0)
-            sc = np.broadcast_to(np.asarray(sc if isinstance(sc, (tuple, int, float)) else 1.0, float), (3,))
+            sc = self._sky_rgb(p.get("sun_color", 1.0), "sun colour")
             irr = skyf.sun_irradiance(sc, float(w.scale) * float(p.get("sun_gain", 1.0)), sun_t, zenith_deg)
             sun_e = o.obj("emitter", "directional")
             d = -np.asarray(frames.point_from_blender(sun, "mitsuba"), dtype=np.float64)
