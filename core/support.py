@@ -78,6 +78,7 @@ _TABLE = {
         "paraboloid":  "KKAAKAA",
         "hyperboloid": "KKAAKAA",
         "curve":       "KKAAAAA",
+        "loop_subdivision": "KKAAKAA",   # pbrt/LuxRender loopsubdiv; elsewhere pre-subdivided
     },
 }
 _WORD = {"K": K, "A": A, "D": D}
@@ -100,6 +101,9 @@ _HOW = {
                             "luxcore": "constant 0.5", "cycles": "mid grey"},
     ("texture", "brick"): {"pbrt-v3": "constant", "pbrt-v4": "constant", "mitsuba-0.6": "0.5",
                            "mitsuba-3": "0.5", "cycles": "mid grey"},
+    ("shape", "loop_subdivision"): {**{t: "pre-subdivided with pbrt's rules (core/shape_modifiers.py, "
+                                           "warning subdivided-mesh)" for t in _MITSUBA + ("luxcore",)},
+                                    "cycles": "shown refined (pbrt's rules), the control mesh kept for export"},
     ("texture", "vertex_color"): {"pbrt-v3": "constant", "pbrt-v4": "constant",
                                   "luxrender": "hitpointcolor (PLY red/green/blue)",
                                   "luxcore": "hitpointcolor (PLY red/green/blue)"},
