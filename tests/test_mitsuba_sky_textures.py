@@ -70,7 +70,7 @@ def test_luxcore_sky_is_an_envmap_in_luxcore_units(tmp_path):
     writer.write(s, str(out), r, {"target": "mitsuba-3"})
     em = _emitter_xml(out.read_text())
     assert 'type="envmap"' in em and 'type="sunsky"' not in em
-    mi.Thread.thread().file_resolver().prepend(str(tmp_path))      # the envmap's relative name
+    mi.file_resolver().prepend(str(tmp_path))      # the envmap's relative name
     e = math.pi * luminance(_plane_radiance(mi, em))
     lux = skyf.preetham_horizontal_irradiance(2.0, zen) * np.asarray(skyf.luxcore_sky2_scale(2.0, zen))
     assert e == pytest.approx(0.5 * luminance(lux), rel=0.05)
