@@ -8,6 +8,7 @@ import numpy as np
 from ...core.formulas import fresnel as fresnel_f
 from ...core.formulas import roughness as rough_f
 from ...core.formulas import textures as tex_f
+from ...core.formulas import procedural as proc_f
 from ...core.scene import MATERIAL_PARAMS, Spectrum, TextureRef
 from ...importers.luxcore.names import PRESET_TO_LUX_METAL, lux_preset
 from ...importers.luxrender import materials as rmat
@@ -357,7 +358,16 @@ def write_texture(out: Out, t, image_path, report) -> None:
             else:
                 items.append(value("float" if (key in TEX_FLOATS or vt == "float") else "color", key, v, out,
                                    t.name))
-    m = t.mapping
+    ctm = None
+    solid = ttype in proc_f.KINDS and proc_f.is_3d(t.kind, t.params)
+    if solid and src is None:
+        coords, ctm = texture_space(t)
+        items.append(string("coordinates", coords))
+        if t.kind in ("fbm", "wrinkled", "marble") and "roughness" not in t.params:
+            omega = _luxcore_omega(t)
+            if omega is not None:
+                items.append(param("float", "roughness", nums(omega)))
+    m = {} if solid else t.mapping
     if t.kind == "image" and not m:
         m = {"kind": "uv"}      # the canonical identity is LuxRender's vscale -1, vdelta 1
     if m:
@@ -372,4 +382,44 @@ def write_texture(out: Out, t, image_path, report) -> None:
     if src is not None:
         have = _keys(items) if items else set()
         items += [raw(k, p) for k, p in src.params.items() if k not in have]
-    out.add(f'Texture "{t.name}" "{vt}" "{ttype}" ' + " ".join(items))
+    line = f'Texture "{t.name}" "{vt}" "{ttype}" ' + " ".join(items)
+    if ctm is not None:
+        # LuxRender 1.x (and ParseLXS, measured) take a 3-D texture's WorldToTexture from the
+        # CTM at its Texture statement; TransformBegin keeps the named texture (an AttributeEnd
+        # would drop it with the graphics state)
+        line = f"TransformBegin\nTransform [{nums(ctm.T.ravel())}]\n{line}\nTransformEnd"
+    out.add(line)
+
+
+def texture_space(t):
+    """(LuxRender ``coordinates``, CTM or None) for a 3-D procedural texture read from another
+    format: LuxRender 1.x ``TextureMapping3D`` maps a point by WorldToTexture = CTM^-1 at the
+    Texture statement (coordinates "global": the world point; "local": the object-space point;
+    "uv": (u, v, 0)).  The source's mapping M (texture point = M p_source, exporters/bake.py
+    mapping3d: LuxCore ``mapping.transformation``, pbrt's texture CTM^-1) in the written world
+    frame gives CTM = (Lux world from Blender) (Blender from source world) M^-1 (LuxCore and
+    LuxRender share the world numbers, the up-axis rotation included: M^-1).  None at the identity."""
+    from ...core.formulas import frames
+    from ..bake import _Baker
+    space, m = _Baker.mapping3d(None, t)
+    fmt = t.source.format if t.source is not None else "pbrt"
+    try:
+        to_blender = frames.world_to_blender(fmt)
+    except Exception:
+        to_blender = frames.world_to_blender("pbrt")
+    if space != "global":
+        to_blender = np.eye(4)           # object space or (u, v, 0): no world change of basis
+    ctm = frames.world_from_blender("luxrender") @ to_blender @ np.linalg.inv(np.asarray(m, dtype=np.float64))
+    return space, (None if np.allclose(ctm, np.eye(4), atol=1e-12) else ctm)
+
+
+def _luxcore_omega(t):
+    """LuxCore's ``omega`` (fbm / wrinkled / marble persistence; LuxRender 1.x calls it
+    ``roughness``, both default 0.5), left in a LuxCore source record by the reader."""
+    src = t.source
+    if src is None or src.format != "luxcore" or "omega" not in src.params:
+        return None
+    try:
+        return float(np.ravel(src.params["omega"].value)[0])
+    except (TypeError, ValueError):
+        return None
