@@ -18,7 +18,7 @@ from ...core.formulas import frames
 from ...core.formulas import sky as skyf
 from ...core.formulas import spectra
 from ...core.scene import TextureRef
-from ...importers.pbrt.envimage import linearised_copy
+from ...importers.pbrt.envimage import linearised_copy, write_exr
 from .xmlout import E, num, record_element
 
 
@@ -162,31 +162,41 @@ class LightsMixin:
             return np.ones(3)
 
     def _lux_sky_envmap(self, w, root):
-        """A LuxCore/LuxRender sky for Mitsuba 3 as an ``envmap`` of the image the pbrt writer
-        bakes (formulas.sky.sky_world_latlong: Preetham in LuxCore sky2's measured units, and
-        sky2's lower hemisphere, which sunsky leaves black); a sun_sky's sun as a sunsky with
-        sky_scale 0 beside it.  Measured on luxcore twosided -> mitsuba-3 (bench/explanations.py)."""
+        """A LuxCore/LuxRender sky for Mitsuba 3 and 0.6 as an ``envmap`` of the image the pbrt
+        writer bakes (formulas.sky.sky_world_latlong: Preetham in LuxCore sky2's measured units,
+        and sky2's lower hemisphere, which sunsky leaves black); a sun_sky's sun as a directional
+        light beside it.  Measured on luxcore twosided -> mitsuba-3 (bench/explanations.py).
+        Both versions map an envmap direction v (emitter space) to u = atan2(v.x, -v.z) / 2 pi,
+        v = acos(v.y) / pi (0.6 src/emitters/envmap.cpp evalEnvironment, 3 envmap.cpp eval), so
+        the image and its to_world are the same; 0.6 gets an OpenEXR file (its envmap plugin
+        lists JPEG, PNG, OpenEXR, RGBE, TGA, BMP; not PFM), 3 a PFM."""
         o, p = self.out, w.params
         sun, up, zenith_deg = skyf.sun_and_zenith(p.get("sun_direction"), w.matrix)
         turbidity = float(p.get("turbidity", 2.2))
         height = int(self.options.get("envmap_resolution") or 256)
         img = skyf.sky_world_latlong(height, sun, up, turbidity, self._sky_rgb(w.color, "sky colour"),
                                      float(w.scale), True)
-        rel = "textures/sky_preetham_latlong.pfm"
+        rel = "textures/sky_preetham_latlong." + ("pfm" if self.v3 else "exr")
         path = os.path.join(self.dir, *rel.split("/"))
         os.makedirs(os.path.dirname(path), exist_ok=True)
-        envf.write_pfm(path, img)
+        if self.v3:
+            envf.write_pfm(path, img)
+        else:
+            write_exr(path, img)
         self.files.append(path)
         model = p.get("sky_type") or p.get("light_type") or w.kind
-        self.warn("approximated-light", f"{model} sky written as a Mitsuba 3 envmap of a {2 * height}x{height} "
-                  f"image of the Preetham et al. 1999 sky (T={turbidity:g}) scaled to LuxCore sky2's measured "
-                  "irradiance, with sky2's lower hemisphere (formulas.sky.sky_world_latlong): " + rel)
+        version = "3" if self.v3 else "0.6"
+        self.warn("approximated-light", f"{model} sky written as a Mitsuba {version} envmap of a "
+                  f"{2 * height}x{height} image of the Preetham et al. 1999 sky (T={turbidity:g}) scaled to "
+                  "LuxCore sky2's measured irradiance, with sky2's lower hemisphere "
+                  "(formulas.sky.sky_world_latlong): " + rel)
         e = o.obj("emitter", "envmap")
         e.add(o.string("filename", rel))
         e.add(o.transform("to_world", envf.mitsuba_from_blender(np.eye(4))))   # image in the world frame
         if w.kind == "sun_sky":
-            # Mitsuba 3 takes one environment emitter (a sunsky beside the envmap is rejected):
-            # the sun as a directional light of LuxCore's measured sun irradiance, as for pbrt
+            # Mitsuba takes one environment emitter (3 rejects a sunsky beside the envmap; 0.6's
+            # sun plugin is its own model): the sun as a directional light of LuxCore's measured
+            # sun irradiance, as for pbrt
             sun_t = float(p.get("sun_turbidity", turbidity))
             sc = self._sky_rgb(p.get("sun_color", 1.0), "sun colour")
             irr = skyf.sun_irradiance(sc, float(w.scale) * float(p.get("sun_gain", 1.0)), sun_t, zenith_deg)
@@ -194,9 +204,9 @@ class LightsMixin:
             d = -np.asarray(frames.point_from_blender(sun, "mitsuba"), dtype=np.float64)
             sun_e.add(E("vector", {"name": "direction", "x": num(d[0]), "y": num(d[1]), "z": num(d[2])}))
             sun_e.add(self.emit_color("irradiance", tuple(float(x) for x in irr)))
-            self.warn("approximated-light", "sun of the sun_sky world written as a Mitsuba 3 directional light "
-                      "(no disk) of LuxCore's measured sun irradiance (formulas.sky.luxcore_sun_irradiance, "
-                      f"T={sun_t:g}, zenith {zenith_deg:.1f} deg)")
+            self.warn("approximated-light", f"sun of the sun_sky world written as a Mitsuba {version} "
+                      "directional light (no disk) of LuxCore's measured sun irradiance "
+                      f"(formulas.sky.luxcore_sun_irradiance, T={sun_t:g}, zenith {zenith_deg:.1f} deg)")
             root.add(sun_e)
         return e
 
@@ -239,8 +249,7 @@ class LightsMixin:
             elif baked is None and gamma is not None and float(gamma) != 1.0:
                 self.warn("approximated-light", f"environment image gamma {float(gamma):g} not applied "
                                                 "(Mitsuba 3's envmap has no gamma)")
-        elif w.kind in ("sky", "sun_sky") and self.v3 and w.source is not None \
-                and w.source.format.startswith("lux"):
+        elif w.kind in ("sky", "sun_sky") and w.source is not None and w.source.format.startswith("lux"):
             e = self._lux_sky_envmap(w, root)
         elif w.kind in ("sky", "sun_sky"):
             # 0.6 too writes a sky as sunsky with sunScale 0 (0.6's sunsky is its sun + sky, the
@@ -258,12 +267,6 @@ class LightsMixin:
                 # Mitsuba 3's sky has its zenith on local +Z (measured, formulas.sky.MITSUBA3_SKY):
                 # the Blender frame itself, so to_world is the world matrix taken to Mitsuba's frame
                 params.setdefault("matrix", tuple(np.asarray(_m(w.matrix), float).ravel()))
-            if w.source is not None and w.source.format == "luxcore" and w.params.get("sky_type") == "sky2":
-                # measured (bench/explanations.py, luxcore twosided): sky2 lights the lower
-                # hemisphere too (a LuxCore environment camera, zenith sun, T 2.2: 1.3-1.8x the zenith's
-                # luminance there), which Mitsuba's sunsky (0.6 and 3) leaves black
-                self.warn("approximated-light", "LuxCore sky2's radiance below the horizon (its ground) "
-                          "is not written: Mitsuba's sunsky is black below the horizon")
             dropped = sorted(set(w.params) - set(params))
             if dropped:
                 self.warn("unsupported-parameter", f"{plugin} parameters {dropped} have no Mitsuba "
