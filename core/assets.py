@@ -15,6 +15,10 @@ folder as the writer option ``final_dir``; a writer called directly writes in pl
 import os
 import shutil
 
+import numpy as np
+
+from . import png
+
 
 class Assets:
     """The referenced files of one export.  ``files`` lists the copies written (absolute paths)."""
@@ -59,3 +63,51 @@ class Assets:
         self.by_source[real], self.sources[ref] = ref, real
         self.files.append(dst)
         return ref
+
+    def channel_image(self, path: str, channel: str, gamma: float = 1.0):
+        """One channel of an image as its own grey file under ``textures/``, for a target whose
+        image lookup has no channel choice (pbrt, Mitsuba read a colour image's luminance or
+        RGB).  Values are what LuxCore reads (formulas.textures.select_image_channel), so the
+        copy is to be read linearly: an 8-bit alpha is written as stored (exact), every other
+        channel as 16-bit linear values.  Returns the reference, or None when the file is not a
+        readable PNG (the caller warns as before)."""
+        from .formulas import textures as texf
+        img = _rgba_encoded(path)
+        if img is None or channel not in texf.LUX_CHANNELS:
+            return None
+        key = (os.path.realpath(path), channel, float(gamma))
+        if key in self.by_source:
+            return self.by_source[key]
+        vals = texf.select_image_channel(img[0], channel, gamma)
+        if channel == "alpha" and img[1] == 8:
+            out = np.round(vals * 255.0).astype(np.uint8)
+        else:
+            out = np.round(np.clip(vals, 0.0, 1.0) * 65535.0).astype(np.uint16)
+        stem = os.path.splitext(os.path.basename(path))[0]
+        ref, i = f"textures/{stem}_{channel}.png", 1
+        while ref in self.sources:
+            i += 1
+            ref = f"textures/{stem}_{channel}_{i}.png"
+        dst = os.path.join(self.out_dir, *ref.split("/"))
+        os.makedirs(os.path.dirname(dst), exist_ok=True)
+        png.write_png(dst, out)
+        self.by_source[key], self.sources[ref] = ref, key
+        self.files.append(dst)
+        return ref
+
+
+def _rgba_encoded(path: str):
+    """(H, W, 4) float values in [0, 1] as stored (not decoded) and the bit depth, or None
+    (a file that is not PNG, unreadable or absent)."""
+    if os.path.splitext(path)[1].lower() != ".png" or not os.path.isfile(path):
+        return None
+    try:
+        a = png.read_png(path)
+    except (png.PNGError, OSError):
+        return None
+    depth = 16 if a.dtype == np.uint16 else 8
+    f = a.astype(np.float64) / (65535.0 if depth == 16 else 255.0)
+    ch = f.shape[2]
+    rgb = np.repeat(f[..., :1], 3, axis=2) if ch in (1, 2) else f[..., :3]
+    alpha = f[..., -1:] if ch in (2, 4) else np.ones(f.shape[:2] + (1,))
+    return np.concatenate([rgb, alpha], axis=2), depth

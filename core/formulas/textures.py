@@ -104,3 +104,32 @@ def luxcore_image_mapping_to_canonical(su: float, sv: float, du: float, dv: floa
 def canonical_image_mapping_to_luxcore(su: float, sv: float, du: float, dv: float) -> tuple:
     """Inverse of :func:`luxcore_image_mapping_to_canonical` (the same involution)."""
     return luxrender_image_mapping_to_canonical(su, sv, du, dv)
+
+
+#: LuxCore's image channel names (``imagemap`` ``channel``) -> the one value per texel it reads.
+LUX_CHANNELS = ("red", "green", "blue", "alpha", "mean", "colored_mean")
+
+
+def select_image_channel(rgba: np.ndarray, channel: str, gamma: float = 1.0) -> np.ndarray:
+    """One float per texel of an image as LuxCore's ``imagemap`` reads it with ``channel``.
+
+    ``rgba``: (H, W, 4) encoded values in [0, 1] (an 8-bit file / 255).  LuxCore raises the
+    colour channels to ``gamma`` and leaves alpha as stored; ``mean`` is the mean of the three
+    decoded colour channels, ``colored_mean`` their luminance 0.212671 r + 0.715160 g +
+    0.072169 b (LuxCore ``Spectrum::Y``).  Measured with pyluxcore 2.11.2 on a matte whose kd is
+    the channel of an 8x8 RGBA PNG (255, 64, 128, 128) under a constant white light: alpha
+    0.4995 at gamma 2.2 and 0.4991 at 1 (128/255 = 0.502), green 0.0468 at 2.2 ((64/255)^2.2 =
+    0.0477), mean 0.4212 (0.4224), colored_mean 0.2615 (0.2626).
+    Domain: gamma > 0; ``channel`` in LUX_CHANNELS.  Returns linear values (float64), exact up
+    to one pow and three products per texel."""
+    a = np.asarray(rgba, dtype=np.float64)
+    if channel == "alpha":
+        return a[..., 3].copy()
+    rgb = np.power(np.clip(a[..., :3], 0.0, None), gamma)
+    if channel in ("red", "green", "blue"):
+        return rgb[..., "rgb".index(channel[0])]
+    if channel == "mean":
+        return rgb.mean(axis=-1)
+    if channel == "colored_mean":
+        return rgb @ np.array([0.212671, 0.715160, 0.072169])
+    raise ValueError(f"unknown image channel {channel!r}")

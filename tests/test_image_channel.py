@@ -1,0 +1,72 @@
+"""A single image channel written as its own grey file (core/assets.Assets.channel_image), with the
+values LuxCore reads for that channel (formulas.textures.select_image_channel), checked against
+LuxCore itself: a matte whose kd is the channel, under a constant white light, renders kd."""
+import os
+
+import numpy as np
+import pytest
+
+from pbr_bridge.core import png
+from pbr_bridge.core.assets import Assets
+from pbr_bridge.core.formulas import textures as texf
+
+QUAD = """ply
+format ascii 1.0
+element vertex 4
+property float x
+property float y
+property float z
+element face 2
+property list uchar int vertex_indices
+end_header
+-5 0 -5
+5 0 -5
+5 0 5
+-5 0 5
+3 0 1 2
+3 0 2 3
+"""
+
+
+def _rgba(tmp_path):
+    img = np.zeros((8, 8, 4), np.uint8)
+    img[..., :3] = [255, 64, 128]
+    img[..., 3] = 128
+    p = str(tmp_path / "a.png")
+    png.write_png(p, img)
+    return p, img
+
+
+@pytest.mark.parametrize("channel", ["alpha", "green", "mean", "colored_mean"])
+def test_channel_values_are_what_luxcore_reads(tmp_path, channel):
+    from bench.render import render_file
+    p, img = _rgba(tmp_path)
+    (tmp_path / "q.ply").write_text(QUAD)
+    (tmp_path / "s.scn").write_text(
+        "scene.camera.lookat = 0 -3 0 0 0 0\nscene.camera.up = 0 0 1\n"
+        f"scene.textures.t.type = imagemap\nscene.textures.t.file = a.png\n"
+        f"scene.textures.t.channel = {channel}\nscene.textures.t.gamma = 2.2\n"
+        "scene.materials.m.type = matte\nscene.materials.m.kd = t\n"
+        "scene.objects.q.ply = q.ply\nscene.objects.q.material = m\n"
+        "scene.lights.c.type = constantinfinite\nscene.lights.c.color = 1 1 1\n")
+    (tmp_path / "s.cfg").write_text("film.width = 16\nfilm.height = 16\nscene.file = s.scn\npath.maxdepth = 2\n")
+    im = render_file(str(tmp_path / "s.cfg"), "luxcore", width=16, height=16, spp=16, threads=1)
+    want = texf.select_image_channel(img / 255.0, channel, 2.2)[0, 0]
+    assert im[4:12, 4:12].mean() == pytest.approx(want, rel=0.02, abs=2e-3)
+
+
+def test_channel_image_writes_a_grey_copy_once(tmp_path):
+    p, img = _rgba(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    a = Assets(str(out / "scene.xml"), {}, relative=True)
+    ref = a.channel_image(p, "alpha", 2.2)
+    assert ref == "textures/a_alpha.png" and a.channel_image(p, "alpha", 2.2) == ref
+    got = png.read_png(str(out / ref))
+    assert got.dtype == np.uint8 and np.array_equal(got[..., 0], img[..., 3])
+    ref2 = a.channel_image(p, "green", 2.2)
+    g = png.read_png(str(out / ref2)).astype(float) / 65535.0
+    assert np.allclose(g, (64 / 255) ** 2.2, atol=1e-5)
+    assert a.files == [str(out / ref), str(out / ref2)]
+    assert a.channel_image(str(tmp_path / "missing.png"), "alpha") is None
+    assert a.channel_image(p, "rgb") is None
