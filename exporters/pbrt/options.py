@@ -9,6 +9,8 @@ the parameters the canonical scene does not hold (Film ``scale``, ``cropwindow``
 """
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from ...core.formulas import camera as camf
@@ -39,7 +41,82 @@ def _n(x) -> str:
     return f"{x:.17g}" if abs(x - round(x)) > 0 else str(int(round(x)))
 
 
+#: the integrator parameters the pbrt reader keeps (importers/pbrt/options.py d_Integrator): the
+#: only ones written; another renderer's integrator settings would be unused pbrt parameters
+PBRT_INTEGRATOR_PARAMS = ("rrthreshold", "lightsamplestrategy", "regularize", "numiterations", "radius",
+                          "photonsperiteration", "strategy", "samplelights", "samplebsdf")
+
+
+def luxcore_cfg_depths(scene) -> "dict | None":
+    """The integer depth keys (``path.maxdepth``, ``path.pathdepth.*``) of a LuxCore source .cfg, or
+    None when the scene is not from one.  The canonical scene keeps only the total, and the cfg
+    record drops the converted keys (``path.maxdepth``, ``path.pathdepth.total``): the source file
+    is read again for them (as importers/blender_builder.py does); the record's keys otherwise."""
+    if scene.source_format != "luxcore":
+        return None
+    keys = ("path.maxdepth", "path.pathdepth.total", "path.pathdepth.diffuse", "path.pathdepth.glossy",
+            "path.pathdepth.specular")
+    found = {}
+    path = scene.source_path or ""
+    props = None
+    if path.lower().endswith(".cfg") and os.path.isfile(path):
+        try:
+            from ...importers.luxcore.props import parse_file
+            props = parse_file(path)
+        except Exception:           # an unreadable cfg was reported by the reader
+            props = None
+    if props is not None:
+        for k in keys:
+            if k in props and props[k].values:
+                try:
+                    found[k] = int(float(props[k].values[0]))
+                except (TypeError, ValueError):
+                    pass
+        return found
+    for rec in scene.render.sources:
+        if rec.format == "luxcore" and rec.directive == "cfg":
+            for k in keys:
+                if k in rec.params and rec.params[k].value:
+                    try:
+                        found[k] = int(float(rec.params[k].value[0]))
+                    except (TypeError, ValueError):
+                        pass
+    return found
+
+
 class OptionsMixin:
+    def _luxcore_depth(self, r):
+        """Canonical max_depth to write: LuxCore's per-kind caps fold into pbrt's single depth.
+
+        A LuxCore path also ends when one kind of bounce reaches its cap (defaults 4/4/6 below a
+        total of 6); pbrt has one maxdepth. For the scene's scattering kinds the binding depth is
+        formulas.pathdepth.luxcore_binding_depth (exact with one kind, or when the total binds).
+        Measured, luxcore cornell (all matte, total 5, diffuse cap 4; 128 px, 64 spp): pbrt
+        maxdepth 4 (the total) 27.32 dB aligned, mean x1.042; maxdepth 3 (the cap) 29.68, x1.001
+        (floor 30.10)."""
+        if r.max_depth is None or r.max_depth < 2 or r.integrator not in ("", "path", "volpath"):
+            return r.max_depth
+        cfg = luxcore_cfg_depths(self.scene)
+        if cfg is None:
+            return r.max_depth
+        _, caps = pathdepth.luxcore_depth_caps(cfg)
+        mats = self.scene.materials.values()
+        if any(m.kind == "passthrough" for m in mats):
+            return r.max_depth          # a material of unknown scattering: keep the total
+        kinds = {pathdepth.scattering_kind(m.kind, m.params) for m in mats} - {None}
+        if not kinds:
+            kinds = {"diffuse"}         # LuxCore's default material is matte
+        total = pathdepth.max_depth_to_lux_depth(r.max_depth)
+        depth, exact = pathdepth.luxcore_binding_depth(total, caps, sorted(kinds))
+        if depth == total:
+            return r.max_depth
+        self.warn("unsupported-parameter",
+                  f"LuxCore's per-kind path depth caps ({', '.join(f'{k} {caps[k]}' for k in sorted(kinds))}) "
+                  f"end this scene's paths before the total {total}: written as pbrt maxdepth "
+                  f"{pathdepth.max_depth_to_bounces(pathdepth.lux_depth_to_max_depth(depth))}"
+                  + ("" if exact else " (paths mixing these kinds may be longer in LuxCore)"))
+        return pathdepth.lux_depth_to_max_depth(depth)
+
     # --- options block -------------------------------------------------------------
     def _source_extras(self, directive, pl, handled, type_=None):
         """Parameters of the scene's own pbrt statement that the canonical scene does not hold."""
@@ -197,7 +274,7 @@ class OptionsMixin:
         if r.integrator or r.max_depth is not None:
             pl = ParamList(self.version)
             name = r.integrator or "path"
-            depth = None if r.max_depth is None else pathdepth.max_depth_to_bounces(r.max_depth)
+            depth = None if r.max_depth is None else pathdepth.max_depth_to_bounces(self._luxcore_depth(r))
             if r.max_depth is not None and r.max_depth < 0:
                 self.warn("unsupported-parameter", f"unbounded path depth written as pbrt maxdepth "
                                                    f"{depth}")
@@ -215,6 +292,11 @@ class OptionsMixin:
             if depth is not None and depth != 5:
                 pl.int("maxdepth", depth)
             for k, v in r.integrator_params.items():
+                if k not in PBRT_INTEGRATOR_PARAMS:
+                    # another renderer's setting (LuxCore's engine name is the integrator itself)
+                    if k != "engine":
+                        self.warn("unsupported-parameter", f"integrator parameter {k!r} has no pbrt form; dropped")
+                    continue
                 if isinstance(v, str):
                     pl.string(k, v)
                 elif isinstance(v, bool):
