@@ -212,8 +212,45 @@ def scene_sampler(tokens):
     return kind
 
 
-def override(tokens, width, height, scale=None, sampler=None):
-    """Tokens with Film (and Sampler) statements added before WorldBegin; returns (tokens, (w, h))."""
+def sampler_statement(tokens, sampler=None, spp=None):
+    """The Sampler statement (tokens) that renders with ``sampler`` (None: the scene's own) at
+    ``spp`` samples per pixel (None: as the scene says), or [] when neither is asked for.
+
+    rs_pbrt 0.9.12's ``-s N`` replaces ``pixelsamples`` only in a Sampler statement that already
+    has that parameter (src/core/api.rs make_integrator copies the scene's ints and swaps that
+    one), so a scene at pbrt's default (no ``pixelsamples``: 16) renders 16 spp whatever ``-s``
+    says: measured, luxcore cornell's export at ``-s`` 4, 16 and 64 gave the same image bit for
+    bit. The spp is therefore written into the statement; pbrt-v3's stratified sampler takes
+    ``xsamples`` x ``ysamples`` instead (N as its square root when N is a square, else N x 1)."""
+    if not sampler and not spp:
+        return []
+    own, own_params = "halton", {}
+    for i, t in enumerate(tokens):
+        if t == "WorldBegin":
+            break
+        if t == "Sampler" and i + 1 < len(tokens):
+            own = tokens[i + 1].strip('"')
+            own_params, _ = parse_params(tokens, i + 2)
+    kind = sampler or own
+    params = dict(own_params) if kind == own else {}
+    if spp:
+        n = int(spp)
+        if kind == "stratified":
+            root = int(round(n ** 0.5))
+            x, y = (root, root) if root * root == n else (n, 1)
+            params.pop("integer pixelsamples", None)
+            params["integer xsamples"], params["integer ysamples"] = [str(x)], [str(y)]
+        else:
+            params["integer pixelsamples"] = [str(n)]
+    out = ["Sampler", f'"{kind}"']
+    for k, v in params.items():
+        out += [f'"{k}"', "["] + v + ["]"]
+    return out
+
+
+def override(tokens, width, height, scale=None, sampler=None, spp=None):
+    """Tokens with Film (and Sampler) statements added before WorldBegin; returns (tokens, (w, h)).
+    ``sampler``/``spp``: see ``sampler_statement``."""
     film_type, params, world = "image", {}, None
     for i, t in enumerate(tokens):
         if t == "Film" and i + 1 < len(tokens):
@@ -235,8 +272,7 @@ def override(tokens, width, height, scale=None, sampler=None):
     extra = ["Film", f'"{film_type}"']
     for k, v in params.items():
         extra += [f'"{k}"', "["] + v + ["]"]
-    if sampler:
-        extra += ["Sampler", f'"{sampler}"']
+    extra += sampler_statement(tokens, sampler, spp)
     return tokens[:world] + extra + tokens[world:], (w, h)
 
 
@@ -252,7 +288,7 @@ def to_text(tokens):
     return "\n".join(lines) + "\n"
 
 
-def override_text(text, width, height, scale=None, sampler=None):
+def override_text(text, width, height, scale=None, sampler=None, spp=None):
     """``override`` on a text (no Include handling); returns (text, (w, h))."""
-    toks, size = override(tokens_of(text), width, height, scale, sampler)
+    toks, size = override(tokens_of(text), width, height, scale, sampler, spp)
     return to_text(toks), size

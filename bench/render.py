@@ -121,9 +121,10 @@ def srgb_to_linear(v: np.ndarray) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------------- rs_pbrt
-def pbrt_override_text(text, width, height, scale=None, sampler=None):
-    """The scene text with Film (and Sampler) statements added before WorldBegin."""
-    return pbrt_text.override_text(text, width, height, scale, sampler)
+def pbrt_override_text(text, width, height, scale=None, sampler=None, spp=None):
+    """The scene text with Film (and Sampler, with ``spp`` written in it) statements added before
+    WorldBegin."""
+    return pbrt_text.override_text(text, width, height, scale, sampler, spp)
 
 
 def _rs_pbrt_sampler(tokens, seed):
@@ -151,7 +152,9 @@ def _render_rs_pbrt(path, tmp, width, height, spp, seed, timeout, hdr, threads):
 
     def one(scale, tag):
         try:
-            toks, _ = pbrt_text.override(tokens, width, height, scale=scale, sampler=sampler)
+            # spp in the Sampler statement: rs_pbrt's -s alone is ignored by a scene without
+            # "pixelsamples" (pbrt_text.sampler_statement)
+            toks, _ = pbrt_text.override(tokens, width, height, scale=scale, sampler=sampler, spp=spp)
         except pbrt_text.PbrtTextError as e:
             raise RenderError(f"rs_pbrt: {path}: {e}") from None
         main = os.path.join(tmp, f"_bench_{tag}_" + os.path.basename(path))
