@@ -5,7 +5,10 @@ type); roughness convention in ``core.formulas.roughness.lux_roughness_to_alpha`
 """
 from __future__ import annotations
 
+import numpy as np
+
 from ...core.formulas import fresnel as fresnel_f
+from ...core.formulas import lux_fresnel
 from ...core.formulas import roughness as rough_f
 from ...core.scene import Light, Material, Spectrum, TextureRef
 from ..luxrender import nk
@@ -236,6 +239,7 @@ def _metal2(name, props, params, used, textures_raw, consumed, report, resolver=
             params["eta"] = common.value(tp["n"]) if "n" in tp else (0.5, 0.5, 0.5)
             params["k"] = common.value(tp["k"]) if "k" in tp else (0.5, 0.5, 0.5)
             consumed.add(tex)
+            _as_exact_fresnel(name, params, report, props["fresnel"].location)
             return
         if ttype == "fresnelcolor" and "kr" in tp:
             kr = common.value(tp["kr"])
@@ -243,6 +247,7 @@ def _metal2(name, props, params, used, textures_raw, consumed, report, resolver=
                 eta, k = fresnel_f.fresnel_approx_eta_k(kr)
                 params["eta"], params["k"] = eta, k
                 consumed.add(tex)
+                _as_exact_fresnel(name, params, report, props["fresnel"].location)
                 return
         if ttype in ("fresnelluxpop", "fresnelsopra") and "file" in tp and resolver is not None:
             path = resolver.resolve(common.text(tp["file"]))
@@ -264,3 +269,40 @@ def _metal2(name, props, params, used, textures_raw, consumed, report, resolver=
             used.add(key)
         else:
             params[canon] = 0.5     # LuxCore metal2 default n = k = 0.5
+    loc = props["n"].location if "n" in props else props["k"].location if "k" in props else \
+        (props["type"].location if "type" in props else None)
+    if _as_exact_fresnel(name, params, report, loc):
+        # LuxCore's own n/k stay in the source record (a LuxCore writer may write them back
+        # when eta/k are still their fit; the canonical n/k are written first and win)
+        used.difference_update(("n", "k"))
+
+
+def _number_or_rgb(v) -> bool:
+    return isinstance(v, float) or (isinstance(v, tuple) and len(v) == 3 and
+                                    all(isinstance(x, float) for x in v))
+
+
+def _as_exact_fresnel(name, params, report, loc):
+    """metal2's n/k as the canonical (physical) eta/k: LuxCore evaluates them with its own
+    Fresnel curve (FresnelTexture::GeneralEvaluate, formulas.lux_fresnel), not the exact one
+    that pbrt, Mitsuba and Cycles use; e.g. the default n = k = 0.5 reflects 0.20 at 60 degrees
+    in LuxCore, 0.49 with the exact Fresnel, and luxcore alloy's metal floor rendered twice as
+    bright in Mitsuba 3 (25.49 -> 36.27 dB aligned with eta/k fitted, floor 36.25).  So the
+    canonical eta/k are the pair whose exact curve is nearest LuxCore's (warned with its error);
+    a pair LuxCore evaluates exactly (k = 0, eta >= 1) is kept.  True when eta/k were replaced."""
+    eta, k = params.get("eta"), params.get("k")
+    if not (_number_or_rgb(eta) and _number_or_rgb(k)):
+        return False    # textures and spectra: kept as read
+    e2, k2, rms, mx = lux_fresnel.exact_eta_k_for_lux(eta, k)
+    if np.array_equal(np.broadcast_to(e2, np.shape(e2)), np.broadcast_to(eta, np.shape(e2))) and \
+            np.array_equal(np.broadcast_to(k2, np.shape(k2)), np.broadcast_to(k, np.shape(k2))):
+        return False
+    params["eta"], params["k"] = e2, k2
+    if report is not None:
+        fmt = lambda v: f"{v:.4g}" if isinstance(v, float) else "(" + ", ".join(f"{x:.4g}" for x in v) + ")"  # noqa: E731
+        report.warn("approximated-material",
+                    f"metal2 {name!r}: LuxCore's n {fmt(eta)}, k {fmt(k)} follow its own Fresnel curve "
+                    f"(FresnelTexture::GeneralEvaluate, not the exact conductor Fresnel); read as eta "
+                    f"{fmt(e2)}, k {fmt(k2)}, whose exact curve is within {rms:.3g} RMS ({mx:.3g} at most) "
+                    "of LuxCore's", loc)
+    return True
