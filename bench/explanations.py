@@ -827,6 +827,38 @@ CAUSES: list = [
           "Mitsuba x1.02 of LuxCore (tests/test_sky_ground_luxcore.py).",
           kind="renderer", partial=True,
           when=all_of(warned("with sky2's lower hemisphere"), short_above(1.0))),
+    # helper alloy (session 4): LuxCore's metal2 n/k follow its own Fresnel curve; the reader now
+    # reads them as the exact-Fresnel pair nearest that curve (importers/luxcore/materials.py
+    # _as_exact_fresnel, formulas.lux_fresnel; commit 2059da0). bench --no-knobs, 128x171, 64 spp,
+    # into /tmp/alloy-bench-*; one-thing copies of the source in /tmp/alloy (96x128, 64 spp, threads=1)
+    Cause("luxcore alloy", "luxcore", "metal2 n/k: the reader's exact-Fresnel fit written back as n/k",
+          "LuxCore's GeneralEvaluate (slg fresneltexture.cpp) clamps sin^2 of a real-Snell angle at 1 for "
+          "n < 1: metal2's default n = k = 0.5 reflects 0.20 at 60 degrees (0.49 with the exact Fresnel). "
+          "The reader reads it as eta 2.692, k 0, the conductor whose exact curve is nearest (0.034 RMS); "
+          "the LuxCore writer writes that pair back as n/k, which LuxCore evaluates exactly (k 0, eta >= 1), "
+          "so the round trip renders the fitted curve, not LuxCore's curve of 0.5/0.5 (a mid-angle bump "
+          "no conductor has).",
+          "the written scene.scn with its two n/k lines removed (LuxCore's default back): 35.26 -> 36.37 dB "
+          "(floor 36.41), mean x1.008 -> x0.999; the source with n 2.692, k 0 on both metal2: 35.15 dB from "
+          "the source at another seed (floor 36.25); n 2.62 / 2.5 instead: 35.24 / 35.20 (not the fit's eta).",
+          fix="exporters/luxcore/materials.py _metal2: when the source is a LuxCore metal2 and eta/k equal "
+              "formulas.lux_fresnel.exact_eta_k_for_lux of its recorded n/k (0.5 when absent; the reader keeps "
+              "fitted n/k in the source record), write the recorded n/k back (none for the default).",
+          partial=True,
+          when=all_of(output_matches(r"\.n = 2\.6923809", "metal2 n 2.692 (the fit of 0.5)"), short_above(0.5))),
+    Cause("luxcore alloy", "luxrender", "metal2 as a fresnelcolor of the same R0: another LuxCore curve",
+          "the LuxRender writer writes the conductor as a fresnelcolor whose Kr keeps the normal-incidence "
+          "reflectance (warned); ParseLXS hands it to LuxCore's fresnelcolor, which evaluates GeneralEvaluate "
+          "with n = ApproxN(Kr), k = ApproxK(Kr) (2.31, 0.86 for Kr 0.157): a curve 0.039 RMS from that of "
+          "metal2's n = k = 0.5 (cosine-weighted).",
+          "the LuxCore source with both metal2 given that fresnelcolor (Kr 0.1565, as written now): 34.74 dB "
+          "from the source at another seed (floor 36.25), mean x1.011; Kr 0.1475 (R0 0.2, as written before "
+          "the reader's fit): 34.88; the bench row 34.85 -> 34.71 (floor 36.41).",
+          fix="exporters/luxrender/materials.py: write metal2's eta/k as a constant-n/k fresnel texture (a "
+              "written .nk file through fresnelname, as spectral eta/k are) instead of a same-R0 fresnelcolor; "
+              "not measured through ParseLXS. Exact only with the source's own n/k (see the luxcore entry).",
+          partial=True,
+          when=all_of(output_has("fresnelcolor"), warned("GeneralEvaluate"), short_above(1.0))),
 
 ]
 
@@ -960,6 +992,14 @@ RULED_OUT: list = [
     RuledOut("luxcore twosided", "mitsuba-3",
              "the checker texture's phase and the floor's uv: once LuxCore's one-row offset is undone the "
              "ratio image of the floor is flat (sky alone x0.93, light alone x0.99 on the geometry)"),
+    # helper alloy (session 4), 48x64, 64 spp, LuxCore threads=1 against Mitsuba 3 of the conversion
+    RuledOut("luxcore alloy", "*",
+             "the matte/metal2 mix and the slab meshes: the slab brighter in the targets (the image's left, "
+             "x -6..0) is mat_metal, not the mix; with mat_alloy replaced by its matte child the mix slab is "
+             "x1.02 of LuxCore's (lower blocks 0.0798/0.0848 against 0.0813/0.0862), by its metal2 child x1.5-2.1 "
+             "like mat_metal; the PLY tops have +Z normals and counter-clockwise faces seen from above. "
+             "The cause was metal2's Fresnel (Cause 'metal2 n/k ...'): with n 2.6, k 0 in both files, where "
+             "LuxCore's Fresnel is exact, every block matches (0.0276/0.0478 against 0.0258/0.0481)"),
 ]
 
 
