@@ -41,6 +41,12 @@ CUBE_I = np.array([0, 2, 3, 0, 3, 1,  4, 5, 7, 4, 7, 6,  0, 1, 5, 0, 5, 4,
                    2, 6, 7, 2, 7, 3,  0, 4, 6, 0, 6, 2,  1, 3, 7, 1, 7, 5])
 
 
+#: Gap between the two shells of a two-sided material with another back (Writer._two_sided), as
+#: a fraction of the mesh's bounding-box diagonal: far above pbrt's ray-origin error bounds
+#: (~1e-6 of the coordinates), far below a pixel at any usual view.
+TWO_SIDED_GAP = 1e-4
+
+
 def safe_name(name: str) -> str:
     s = re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("._") or "mesh"
     return s
@@ -76,6 +82,18 @@ class GeometryWriter:
         self.written[mesh.name] = rel
         return rel
 
+    def offset_copy(self, mesh: Mesh, side: float, suffix: str) -> Mesh:
+        """A copy of ``mesh`` moved by ``side`` x TWO_SIDED_GAP/2 of its bounding-box diagonal
+        along its area-weighted winding normals (formulas.mesh.vertex_normals): the faces of a
+        two-sided material's front (side +1) or back (-1) shell (Writer._two_sided)."""
+        import dataclasses
+        from ...core.formulas.mesh import vertex_normals
+        p = np.asarray(mesh.positions, dtype=np.float64)
+        diag = float(np.linalg.norm(p.max(axis=0) - p.min(axis=0))) if len(p) else 0.0
+        n = vertex_normals(p, triangulated(mesh))
+        moved = p + n * (side * 0.5 * TWO_SIDED_GAP * diag)
+        return dataclasses.replace(mesh, name=f"{mesh.name}{suffix}", positions=moved.astype(np.asarray(mesh.positions).dtype))
+
     def inline_mesh(self, pl: ParamList, mesh: Mesh, indices=None):
         pl.add("integer", "indices", ints(triangulated(mesh) if indices is None else indices))
         pl.add("point3", "P", nums(mesh.positions))
@@ -84,11 +102,11 @@ class GeometryWriter:
         if mesh.uvs is not None:
             pl.add("point2" if self.w.v4 else "float", "uv", nums(mesh.uvs))
 
-    def statement(self, shape) -> str:
+    def statement(self, shape, mesh_override=None) -> str:
         """The ``Shape`` statement for canonical ``shape`` (None if not writable), with the
         parameters of its own pbrt statement that the canonical shape does not hold
         (``alpha`` cut-outs, v4 ``displacement``...) when the target version is the source's."""
-        text = self._statement(shape)
+        text = self._statement(shape, mesh_override)
         src = shape.source
         if text is None or src is None or src.format != self.w.version:
             return text
@@ -98,7 +116,7 @@ class GeometryWriter:
                 raw_param(pl, k, src.params[k])
         return text + pl.lines() if pl.items else text
 
-    def _statement(self, shape) -> str:
+    def _statement(self, shape, mesh_override=None) -> str:
         w = self.w
         pl = ParamList(w.version)
         kind = shape.kind
@@ -139,7 +157,7 @@ class GeometryWriter:
                     pl.float(k, v)
             return f"Shape \"curve\"{pl.lines()}"
         if kind == "mesh":
-            mesh = w.scene.meshes.get(shape.mesh)
+            mesh = mesh_override or w.scene.meshes.get(shape.mesh)
             if mesh is None:
                 w.report.warn("degenerate-geometry", f"mesh {shape.mesh!r} is missing; shape skipped")
                 return None

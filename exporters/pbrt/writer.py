@@ -24,7 +24,7 @@ from ...core.formulas import lights as light_units
 from ...core.scene import Blackbody, Spectrum, TextureRef
 from ...importers.pbrt.envimage import linearised_copy, read_image, write_exr
 from .emit import ParamList, nums, raw_param, spectrum_param, string
-from .geometry import GeometryWriter
+from .geometry import TWO_SIDED_GAP, GeometryWriter
 from .materials import MaterialWriter, _deps, order
 from .options import FMT, OptionsMixin, matrix_text
 from . import passthrough
@@ -343,6 +343,57 @@ class Writer(OptionsMixin):
                 self.warn("unsupported-feature", f"medium {name!r} of kind {md.kind!r} dropped")
 
     # --- objects ----------------------------------------------------------------------
+    def _two_sided(self, o, mat):
+        """(front material, back material) when the object's material ``mat`` is (or wraps) a
+        two-sided material whose back differs from its front, on a polygon mesh without
+        emission; else None.
+
+        pbrt has no side-dependent material (every pbrt-v3/v4 BSDF is the same on both sides;
+        the writer names the front). Such an object is written as two shells of its mesh, the
+        front material's moved a hair (geometry.TWO_SIDED_GAP) along the winding normals and the
+        back material's against them: a ray from either side meets its own side's shell first.
+        The front is the side the winding normal faces (LuxCore twosided: frontmaterial where the
+        ray hits the geometric normal's side; Mitsuba twosided: the first BSDF above the normal)."""
+        mats = self.scene.materials
+        m, seen = mats.get(mat), set()
+        while m is not None and m.kind in ("bump", "normal_map", "mask") and m.name not in seen:
+            seen.add(m.name)
+            m = mats.get(m.children[0]) if m.children else None
+        if m is None or m.kind != "two_sided" or len(m.children) < 2:
+            return None
+        front, back = m.children[0], m.children[1]
+        if front == back or back not in mats or o.emission is not None or o.shape is None:
+            return None
+        if o.shape.kind != "mesh" or o.shape.params.get("subdivision") or o.shape.mesh not in self.scene.meshes:
+            self.warn("approximated-material", f"object {o.name!r}: two-sided material {m.name!r} written with "
+                                               f"its front {front!r} on both sides (pbrt has no per-side "
+                                               "material; only a polygon mesh is split into two shells)")
+            return None
+        if seen:
+            self.warn("approximated-material", f"object {o.name!r}: the back shell of two-sided {m.name!r} "
+                                               f"has {back!r} without the wrappers around the two-sided material")
+        return mat, back
+
+    def _two_sided_obj(self, o, pad, lines, mats):
+        """The object's shape as two offset shells (``_two_sided``); lines before the shape
+        (transform, media) are in ``lines``."""
+        front, back = mats
+        mesh = self.scene.meshes[o.shape.mesh]
+        sign = -1.0 if o.shape.flip_normals else 1.0
+        self.warn("approximated-material", f"object {o.name!r}: two-sided material written as two shells of "
+                                           f"its mesh {TWO_SIDED_GAP_TEXT} apart, {front!r} on the front, {back!r} on "
+                                           "the back (pbrt has no per-side material)")
+        for mat, side, suffix in ((front, sign, "__front"), (back, -sign, "__back")):
+            name, alpha = self._cutout(mat)
+            stmt = self.geometry.statement(o.shape, self.geometry.offset_copy(mesh, side, suffix))
+            lines.append(f"{pad}    AttributeBegin")
+            lines.append(f"{pad}        NamedMaterial {string(name)}")
+            if o.shape.flip_normals:
+                lines.append(f"{pad}        ReverseOrientation")
+            stmt = self._with_alpha(o, stmt, alpha, lines, pad + "    ")
+            lines.append(pad + "        " + stmt.replace("\n", "\n" + pad + "        "))
+            lines.append(f"{pad}    AttributeEnd")
+
     def obj(self, o, indent, member=False):
         pad = "    " * indent
         if o.instance_of:
@@ -366,6 +417,12 @@ class Writer(OptionsMixin):
                 return
             if o.interior_medium or o.exterior_medium or self.media_default:
                 lines.append(f"{pad}    MediumInterface {string(o.interior_medium)} {string(o.exterior_medium)}")
+            sides = self._two_sided(o, o.material) if o.material in self.scene.materials else None
+            if sides is not None:
+                self._two_sided_obj(o, pad, lines, sides)
+                lines.append(f"{pad}AttributeEnd")
+                self.lines.extend(lines)
+                return
             mat = o.material
             alpha = None
             if mat and mat in self.scene.materials:
@@ -449,6 +506,9 @@ class Writer(OptionsMixin):
             f.write("\n".join(self.lines) + "\n")
         self.files[:0] = [self.path] + self.assets.files
         return self.files
+
+
+TWO_SIDED_GAP_TEXT = f"{TWO_SIDED_GAP:g} of its bounding-box diagonal"
 
 
 def world_slot(world, lights) -> int:
