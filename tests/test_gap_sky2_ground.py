@@ -22,8 +22,8 @@ GROUND = "below the horizon (its ground) is not written"
 
 @pytest.mark.parametrize("target", ["mitsuba-3", "mitsuba-0.6"])
 def test_sky2_ground_is_written_or_warned(target, tmp_path):
-    """Mitsuba 0.6 keeps sunsky (black below the horizon): warned. Mitsuba 3 gets the sky as an
-    envmap of the baked image, lower hemisphere included: no sunsky, no warning."""
+    """Mitsuba 3 and 0.6 get the sky as an envmap of the baked image, lower hemisphere
+    included: no sunsky, no warning."""
     r = Report()
     scene = reader.read(scene_path("luxcore", "scenes", "twosided", "twosided.cfg"), r, {})
     assert scene.world.params.get("sky_type") == "sky2"
@@ -31,10 +31,7 @@ def test_sky2_ground_is_written_or_warned(target, tmp_path):
     writer.write(scene, str(tmp_path / "s.xml"), w, {"target": target})
     text = (tmp_path / "s.xml").read_text()
     warned = any(GROUND in x.message for x in w.warnings)
-    if target == "mitsuba-3":
-        assert not warned and 'type="envmap"' in text and 'type="sunsky"' not in text
-    else:
-        assert warned and 'type="sunsky"' in text
+    assert not warned and 'type="envmap"' in text and 'type="sunsky"' not in text
 
 
 def test_other_skies_not_warned(tmp_path):

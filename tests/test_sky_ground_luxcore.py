@@ -95,7 +95,7 @@ def test_ground_scale_table():
 
 def test_mitsuba3_writes_a_luxcore_sky_as_the_baked_envmap(tmp_path):
     """Mitsuba 3: the same baked image as an envmap (sunsky has no ground), so the 'not written'
-    warning is gone; Mitsuba 0.6 keeps its sunsky and the warning."""
+    warning is gone; Mitsuba 0.6 too (an EXR of the same image)."""
     from pbr_bridge.exporters.mitsuba import writer as mwriter
     r = Report()
     scene = reader.read(scene_path("luxcore", "scenes", "twosided", "twosided.cfg"), r, {})
@@ -109,7 +109,7 @@ def test_mitsuba3_writes_a_luxcore_sky_as_the_baked_envmap(tmp_path):
     assert not any("below the horizon (its ground) is not written" in x.message for x in w.warnings)
     w6 = Report()
     mwriter.write(scene, str(tmp_path / "s6.xml"), w6, {"target": "mitsuba-0.6"})
-    assert 'type="sunsky"' in open(tmp_path / "s6.xml").read()
+    assert 'type="envmap"' in open(tmp_path / "s6.xml").read()
 
 
 def test_mitsuba3_renders_the_envmap_sky_like_luxcore(tmp_path):
