@@ -79,7 +79,10 @@ def test_luxcore_global_mapping_becomes_the_texture_ctm(tmp_path):
         # pbrt world point of the Blender/LuxCore point (1, 2, 3): (1, 3, -2) with the Y-up basis;
         # the texture point is M p = 20 p + 40
         p_pbrt = np.array([1.0, 3.0, -2.0, 1.0])
-        assert np.allclose(np.linalg.solve(ctm, p_pbrt)[:3], 20 * np.array([1, 2, 3]) + 40)
+        # pbrt-v4 maps by the CTM's inverse; pbrt-v3 (and rs_pbrt) by the CTM itself
+        # (IdentityMapping3D(tex2world) as worldToTexture; tests/test_pbrt_rows_texture_space.py)
+        tex = (ctm @ p_pbrt) if target == "pbrt-v3" else np.linalg.solve(ctm, p_pbrt)
+        assert np.allclose(tex[:3], 20 * np.array([1, 2, 3]) + 40)
 
 
 def test_float_mix_amount_gets_a_spectrum_twin_for_pbrt_v3(tmp_path):

@@ -118,11 +118,20 @@ def texture_statement(w, t) -> str:
 
 
 def _texture_space(w, t, cls):
-    """The CTM to write around a 3-D texture so that pbrt's texture space (WorldToTexture = CTM^-1,
-    pbrt-v3 api.cpp / IdentityMapping3D) is the source's: LuxCore ``globalmapping3d``
-    ``transformation`` M (texture point = M p_world, exporters/bake.py mapping3d) in the source's
-    world frame: CTM = (pbrt world from Blender) (Blender from source world) M^-1.  None when the
-    texture is 2-D, not procedural, or already at the identity."""
+    """The CTM to write around a 3-D texture so that pbrt's texture space is the source's:
+    LuxCore ``globalmapping3d`` ``transformation`` M (texture point = M p_world,
+    exporters/bake.py mapping3d) in the source's world frame; A = (pbrt world from Blender)
+    (Blender from source world).
+
+    pbrt-v4 maps a point by the inverse of the CTM (TextureMapping3D::Create:
+    PointTransformMapping(Inverse(renderFromTexture))): CTM = A M^-1. pbrt-v3 hands the CTM to
+    IdentityMapping3D as its worldToTexture unchanged (api.cpp MakeFloatTexture(name,
+    curTransform[0], ...) -> CreateFBmFloatTexture(tex2world) -> IdentityMapping3D(tex2world);
+    rs_pbrt 0.9.12 the same, src/core/api.rs / texture.rs): texture point = CTM p, so
+    CTM = M A^-1. Measured, luxcore bump-proc (M = 20x + 40) -> pbrt-v3, 128x96, 64 spp: the
+    v4 form in a v3 file (a 400x coarser noise) 22.38 dB aligned, mean x1.92 (the bump flat);
+    the v3 form 24.86, x1.64 (floor 34.93).  None when the texture is 2-D, not procedural, or
+    already at the identity."""
     import numpy as np
     from ...core.formulas import frames
     from ...core.formulas import procedural as proc
@@ -139,5 +148,7 @@ def _texture_space(w, t, cls):
         src = frames.world_to_blender(fmt)
     except Exception:
         src = frames.world_to_blender("pbrt")
-    ctm = frames.world_from_blender("pbrt") @ src @ np.linalg.inv(np.asarray(m, dtype=np.float64))
+    a = frames.world_from_blender("pbrt") @ src
+    m = np.asarray(m, dtype=np.float64)
+    ctm = a @ np.linalg.inv(m) if w.v4 else m @ np.linalg.inv(a)
     return None if np.allclose(ctm, np.eye(4), atol=1e-12) else ctm
