@@ -105,7 +105,9 @@ class Graph(TextureNodes):
             self.link(g.outputs[0], n.inputs[2])
             return n.outputs[0]
         elif k == "conductor":
-            n = self.conductor(p, x, y)
+            return self.conductor(p, x, y, normal).outputs[0]
+        elif k == "coated_diffuse" and self._coloured_tint(p.get("specular_reflectance")):
+            return self.schlick_coat(name, p, x, y, normal)
         elif k in ("coated_diffuse", "coated_conductor"):
             self.report.warn("approximated-material", f"{name}: {k} shown as Principled BSDF with a coat")
             n = self.node("ShaderNodeBsdfPrincipled", x, y)
@@ -316,11 +318,72 @@ class Graph(TextureNodes):
             return (0.9, 0.9, 0.9)
         return tuple(float(c) for c in fresnel.conductor_r0(np.array(ek[0]), np.array(ek[1])))
 
-    def conductor(self, p, x, y):
+    @staticmethod
+    def _coloured_tint(v):
+        """A constant RGB whose channels differ (a coloured coat tint)."""
+        if isinstance(v, (tuple, list)) and len(v) == 3:
+            try:
+                c = [float(e) for e in v]
+            except (TypeError, ValueError):
+                return False
+            return max(c) - min(c) > 1e-6
+        return False
+
+    def schlick_coat(self, name, p, x, y, normal):
+        """coated_diffuse with a coloured coat tint -> Metallic BSDF in F82 mode with a white Edge
+        Tint (Schlick's Fresnel per channel, F0 = the coat's F0 x tint: formulas.cycles) plus a
+        Diffuse BSDF of the base x (1 - F0).  The Principled coat has one IOR for all channels and
+        no reflection tint (luxcore simple-mat's green glossy2 ks (0, 0.5, 0) rendered 0.5 white)."""
+        tint = value_rgb(p["specular_reflectance"], self.report)
+        f0, _ = cycles.schlick_coat_colours(cs_float(p.get("int_ior", 1.5)) /
+                                            cs_float(p.get("ext_ior", 1.0)), tint, (1.0, 1.0, 1.0))
+        self.report.warn("approximated-material", f"{name}: coated_diffuse with a coloured coat tint shown "
+                         "as a Schlick coat (Metallic BSDF, F82 with a white edge tint; F0 = the coat's x the "
+                         "tint, grazing to white) over a diffuse base x (1 - F0)")
+        add = self.node("ShaderNodeAddShader", x, y)
+        coat = self.node("ShaderNodeBsdfMetallic", x - X0, y)
+        coat.fresnel_type = "F82"
+        coat.distribution = self._distribution(p)
+        coat.inputs["Base Color"].default_value = (*f0, 1.0)
+        coat.inputs["Edge Tint"].default_value = (*cycles.SCHLICK_EDGE_TINT, 1.0)
+        coat.inputs["Roughness"].default_value = self._roughness(p)
+        base = self.node("ShaderNodeBsdfDiffuse", x - X0, y - 300)
+        refl = p.get("reflectance", (0.5, 0.5, 0.5))
+        under = tuple(1.0 - c for c in f0)
+        if isinstance(refl, cs.TextureRef):
+            mul = self.node("ShaderNodeMix", x - 2 * X0, y - 300, data_type="RGBA", blend_type="MULTIPLY")
+            mul.inputs["Factor"].default_value = 1.0
+            self.set_input(mul.inputs[6], refl, x - 2 * X0, y - 300)       # A
+            mul.inputs[7].default_value = (*under, 1.0)                     # B
+            self.link(mul.outputs[2], base.inputs["Color"])
+        else:
+            rgb = value_rgb(refl, self.report)
+            base.inputs["Color"].default_value = (*(a * b for a, b in zip(rgb, under)), 1.0)
+        self._normal(coat, normal)
+        self._normal(base, normal)
+        self.link(coat.outputs[0], add.inputs[0])
+        self.link(base.outputs[0], add.inputs[1])
+        return add.outputs[0]
+
+    def conductor(self, p, x, y, normal=None):
+        """Metallic BSDF with the physical-conductor Fresnel; a grey ``specular_reflectance`` as a
+        Mix with a black Diffuse (exact), a coloured one folded into IOR/Extinction."""
         n = self.node("ShaderNodeBsdfMetallic", x, y)
         ek = self.metal_eta_k(p)
         sr = p.get("specular_reflectance", 1.0)
-        if ek is not None and not isinstance(sr, cs.TextureRef) and sr not in (1.0, (1.0, 1.0, 1.0)):
+        grey = self._grey(sr)
+        out = n
+        if grey is not None and grey != 1.0:
+            # Mitsuba's factor on the Fresnel term, exactly: (1 - f) Metallic + f black
+            # (formulas.cycles.factor_as_mix_weight).  The fold into IOR/Extinction (same albedo)
+            # rose towards 1 at grazing: veach-mis's plates 1.3x too bright (26.38 -> 27.99 dB)
+            out = self.node("ShaderNodeMixShader", x + X0 // 2, y)
+            out.inputs[0].default_value = cycles.factor_as_mix_weight(grey)
+            black = self.node("ShaderNodeBsdfDiffuse", x, y - 250)
+            black.inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+            self.link(n.outputs[0], out.inputs[1])
+            self.link(black.outputs[0], out.inputs[2])
+        elif ek is not None and not isinstance(sr, cs.TextureRef) and sr not in (1.0, (1.0, 1.0, 1.0)):
             # Mitsuba's factor on the Fresnel term: the Metallic BSDF has none, so it is folded into
             # the IOR/Extinction shown (same hemispherical albedo: formulas.fresnel); without it
             # veach-mis's plates (0.3) rendered 3.3x too bright in Cycles
@@ -339,7 +402,21 @@ class Graph(TextureNodes):
             n.inputs["Extinction"].default_value = ek[1]
         n.distribution = self._distribution(p) if p.get("alpha_u", 0.0) else "GGX"
         n.inputs["Roughness"].default_value = self._roughness(p)
-        return n
+        self._normal(n, normal)
+        return out
+
+    @staticmethod
+    def _grey(v):
+        """The value of a constant grey factor (a float or an RGB of equal channels), else None."""
+        if isinstance(v, (int, float)):
+            return float(v)
+        if isinstance(v, (tuple, list)) and len(v) == 3:
+            try:
+                c = [float(e) for e in v]
+            except (TypeError, ValueError):
+                return None
+            return c[0] if max(c) - min(c) <= 1e-6 else None
+        return None
 
 
 def cs_float(v) -> float:
@@ -377,6 +454,11 @@ def build_material_tree(bmat, scene, name, report, images, emission=None, one_si
             geo = g.node("ShaderNodeNewGeometry", -2 * X0, 500)
             mul = g.node("ShaderNodeMath", -X0 // 2, 500, operation="MULTIPLY")
             mul.inputs[1].default_value = strength
+            # Cycles samples a mesh light's side only where told: AUTO samples both, so half of
+            # the light samples of a one-sided emitter land on its black back (veach-mis's
+            # tessellated sphere lights: Cycles' seed-to-seed 26.2 -> 27.3 dB, 27.99 -> 28.5 from
+            # the source); unbiased, the unsampled side emits nothing
+            bmat.cycles.emission_sampling = "BACK" if flip else "FRONT"
             if flip:    # reversed orientation: the back face emits
                 g.link(geo.outputs["Backfacing"], mul.inputs[0])
             else:

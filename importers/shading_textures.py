@@ -120,7 +120,7 @@ class TextureNodes:
             vec = self._uv_vector(tex, x, y)
             if vec is not None:
                 self.link(vec, n.inputs["Vector"])
-            return n.outputs["Color"]
+            return self._image_channel(tex, n, x, y)
         if tex.kind == "checkerboard":
             n = self.node("ShaderNodeTexChecker", x, y)
             n.label = tex.name
@@ -298,6 +298,28 @@ class TextureNodes:
         self.link(wave, out.inputs[1])
         return out.outputs[0]
 
+    def _image_channel(self, tex, n, x, y):
+        """The socket of an Image Texture node ``n`` for the canonical ``channel`` (LuxCore's
+        imagemap ``channel``: alpha, red, green, blue, mean; default/rgb: the colour).  Without
+        it luxcore simple-mat's mix by ``imagemap_alpha`` weighed by the image's (white) RGB:
+        its black cut-out shapes rendered white (18.11 -> 19.42 dB aligned at 128x96, 64 spp)."""
+        ch = str(tex.params.get("channel", "") or "").lower()
+        if ch in ("", "default", "rgb"):
+            return n.outputs["Color"]
+        if ch == "alpha":
+            return n.outputs["Alpha"]
+        if ch in ("red", "green", "blue"):
+            sep = self.node("ShaderNodeSeparateColor", x + X0 // 2, y)
+            self.link(n.outputs["Color"], sep.inputs[0])
+            return sep.outputs[("red", "green", "blue").index(ch)]
+        if ch == "mean":
+            avg = self.node("ShaderNodeVectorMath", x + X0 // 2, y, operation="DOT_PRODUCT")
+            self.link(n.outputs["Color"], avg.inputs[0])
+            avg.inputs[1].default_value = (1.0 / 3.0,) * 3
+            return avg.outputs["Value"]
+        self.report.warn("approximated-texture", f"texture {tex.name!r}: image channel {ch!r} shown as its colour")
+        return n.outputs["Color"]
+
     def image(self, filename, non_color):
         import bpy
         if not filename:
@@ -316,7 +338,13 @@ class TextureNodes:
                                        arr[..., None].repeat(3, axis=2))
                     img["pbr_bridge_source"] = filename
                 else:
-                    img = bpy.data.images.load(filename, check_existing=True)
+                    # one datablock per colour space: check_existing would hand the colour
+                    # texture's image to a float texture of the same file, whose Non-Color then
+                    # showed the colour texture unlinearised (luxcore simple-mat's floor image)
+                    other = self.images.get((filename, not non_color))
+                    img = bpy.data.images.load(filename, check_existing=other is None)
+                    if other is not None and img == other:
+                        img = img.copy()
                 if non_color:
                     img.colorspace_settings.name = "Non-Color"
             except (RuntimeError, ValueError, OSError):

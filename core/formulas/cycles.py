@@ -204,3 +204,46 @@ def luxcore_caps_to_bounces(max_bounces: int, total: int, diffuse: int, glossy: 
 #: 1.47e-5 / 1.43e-5 / 1.39e-5, spread 10-12%.  (Cycles' Preetham at the measured sky2 irradiance
 #: instead: per-pixel spread 14-22%, mean 0.90-0.99.)  Bound: ~5% on the mean, ~12% per direction.
 CYCLES_HOSEK_PER_LUXCORE_SKY2 = 1.41e-5
+
+
+# --- BSDF factors and Schlick coats (helper cycles-rows, session 4) -------------------------------
+
+def factor_as_mix_weight(scale: float) -> float:
+    """A BSDF times a grey factor ``s`` -> the Mix Shader factor ``1 - s`` between that BSDF
+    (first input) and a black Diffuse BSDF (second): ``(1 - f) B + f 0 = s B``.
+
+    Fact (Cycles 5.0 ``svm_node_mix_closure``: the two closures get weights ``1 - f`` and ``f``;
+    a closure of zero weight is dropped, so the black Diffuse adds neither energy nor a sampled
+    lobe).  Exact for ``0 <= s <= 1`` (Mitsuba's ``specular_reflectance`` on a conductor: "factor
+    that modulates the specular reflection component"); values outside are clamped (the Mix
+    factor is clamped to [0, 1])."""
+    return min(max(1.0 - float(scale), 0.0), 1.0)
+
+
+def schlick_f0(ior: float) -> float:
+    """Normal-incidence reflectance of a dielectric interface of relative IOR ``n``:
+    ``((n - 1) / (n + 1))^2`` (Fresnel at cos = 1; exact).  Domain ``n > 0``."""
+    n = float(ior)
+    return ((n - 1.0) / (n + 1.0)) ** 2
+
+
+#: Cycles' Metallic BSDF in "F82" mode: ``F(c) = F0 + (1 - F0)(1 - c)^5 - b c (1 - c)^6`` with
+#: ``b`` chosen so that F at cos = 1/7 is the Schlick value times Edge Tint (Cycles 5.0
+#: ``bsdf_microfacet.h`` ``fresnel_f82tint``: ``b = F_schlick(1/7) * 7 / (6/7)^5 * (1 - f82)``).
+#: An Edge Tint of white gives b = 0: Schlick's Fresnel per channel, evaluated at the microfacet
+#: normal -- LuxCore glossy2's coat (slg ``glossy2.cpp``: ``FresnelTexture::SchlickEvaluate(ks,
+#: VdotH)``, Schlick distribution = GGX of alpha u).
+SCHLICK_EDGE_TINT = (1.0, 1.0, 1.0)
+
+
+def schlick_coat_colours(ior: float, tint, base):
+    """A coat of relative IOR ``ior`` tinted by ``tint`` over a diffuse ``base`` -> (Schlick F0
+    per channel, the base's colour under it): ``F0 = schlick_f0(ior) * tint`` (the tint is the
+    coat's normal-incidence reflectance factor: exact at cos = 1; LuxCore's glossy2 ks) and
+    ``base * (1 - F0)`` (glossy2 weighs its base by ``1 - S(VdotH)``; ``S`` taken at normal
+    incidence: exact at cos = 1, the base too bright by ``S(c) - F0`` towards grazing).  Both
+    clamped to [0, 1].  Domain: ior > 0, tint and base RGB >= 0."""
+    f = schlick_f0(ior)
+    f0 = tuple(min(max(f * float(t), 0.0), 1.0) for t in tint)
+    under = tuple(min(max(float(b) * (1.0 - c), 0.0), 1.0) for b, c in zip(base, f0))
+    return f0, under
