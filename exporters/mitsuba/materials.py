@@ -184,6 +184,14 @@ class MaterialWriter:
                 self.color(e, "transmittance", p.get("transmittance", 0.25), 0.5)   # canonical default 0.25
                 if not _is_zero(p.get("reflectance")) and not _same(p.get("reflectance"), 0.0):
                     self.w.warn("approximated-material", f"{mat.name}: difftrans has no reflectance; dropped")
+        elif k == "mix" and self._null_first(mat):
+            # a mix of nothing (an index-matched interface) and X by weight w is an opacity mask
+            # of X with opacity w, a plugin of both versions; 0.6 has no null BSDF to blend (its
+            # stand-in, a dielectric of IOR 1/1, renders differently in Mitsuba 3: luxcore
+            # simple-mat's cut-out panel, bench/explanations.py)
+            e = o.obj("bsdf", "mask", mid)
+            self.scalar(e, "opacity", p.get("weight", 0.5), 0.5)
+            e.add(o.ref(kids[1]))
         elif k == "mix":
             e = o.obj("bsdf", "blendbsdf", mid)
             w = p.get("weight", 0.5)
@@ -251,6 +259,15 @@ class MaterialWriter:
             self.w.warn("approximated-material", f"{mat.name}: {k} material written as a grey diffuse")
             e = o.obj("bsdf", "diffuse", mid)
         return e
+
+    def _null_first(self, mat) -> bool:
+        """A two-child mix whose first child (weight 0) is an interface (LuxCore/pbrt ``null``,
+        Mitsuba 3 ``null``) and whose weight is a float or a texture."""
+        mats = self.w.scene.materials
+        kids = [mats.get(c) for c in mat.children[:2]]
+        return (len(kids) == 2 and kids[0] is not None and kids[0].kind == "interface"
+                and (kids[1] is None or kids[1].kind != "interface")
+                and isinstance(mat.params.get("weight", 0.5), (int, float, TextureRef)))
 
     def bump_scale_fold(self, h):
         """(inner texture, float factor) when bump height ``h`` is a scale texture of a texture by a

@@ -77,20 +77,29 @@ class TextureWriter:
         du, dv = m.get("udelta", 0.0), m.get("vdelta", 0.0)
         if tex.kind == "image":
             e = o.obj("texture", "bitmap", tid)
-            e.add(o.string("filename", self.w.texture_file(p.get("filename", ""))))
-            if p.get("channel") not in (None, "rgb", "default"):
-                # Mitsuba's bitmap has no channel choice: a float lookup reads the RGB's luminance
-                self.w.warn("approximated-texture", f"texture {tex.name!r}: image channel {p['channel']!r} "
-                            "not selectable in Mitsuba; the image's RGB (as luminance where a float is "
-                            "read) used")
+            channel = p.get("channel")
+            one = None
+            if channel not in (None, "rgb", "default"):
+                # Mitsuba 3's bitmap has no channel choice (a float lookup reads the RGB's
+                # luminance) and 0.6's `channel` does not load through Mitsuba 3's upgrade: the
+                # channel as its own grey image, linear values as LuxCore reads them (alpha as
+                # stored, colour channels decoded with the image's gamma; sRGB taken as 2.2)
+                gamma = p.get("gamma")
+                one = self.w.assets.channel_image(p.get("filename", ""), channel,
+                                                  2.2 if gamma is None else float(gamma))
+                if one is None:
+                    self.w.warn("approximated-texture", f"texture {tex.name!r}: image channel {channel!r} "
+                                "not selectable in Mitsuba; the image's RGB (as luminance where a float is "
+                                "read) used")
+            e.add(o.string("filename", one or self.w.texture_file(p.get("filename", ""))))
             if p.get("filter") and p["filter"] != "bilinear":
                 e.add(o.string("filter_type", p["filter"]))
             if p.get("wrap") and p["wrap"] != "repeat":
                 e.add(o.string("wrap_mode", p["wrap"]))
-            if p.get("raw"):
+            if p.get("raw") or one:
                 e.add(o.boolean("raw", True))
             g = p.get("gamma")
-            if g is not None and not p.get("raw"):
+            if g is not None and not p.get("raw") and not one:
                 if g == 1.0:
                     e.add(o.boolean("raw", True))           # gamma 1 is linear: both versions read raw
                 elif abs(g - 2.2) > 1e-6 and not o.v3:
