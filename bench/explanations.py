@@ -859,6 +859,74 @@ CAUSES: list = [
               "not measured through ParseLXS. Exact only with the source's own n/k (see the luxcore entry).",
           partial=True,
           when=all_of(output_has("fresnelcolor"), warned("GeneralEvaluate"), short_above(1.0))),
+    # mitsuba-rows helper (session 4): one change at a time on the written files (/tmp/mitsuba-rows-*,
+    # bench/render.py at the bench's 128 px, 64 spp, seed 2, aligned PSNR against the bench reference)
+    Cause(("luxcore twosided", "lux1 fullcornell"), "mitsuba-0.6",
+          "LuxCore sky as an envmap of the baked image (sky2's lower hemisphere written)",
+          "the Mitsuba 0.6 writer now writes a LuxCore/LuxRender sky as Mitsuba 3's does: an envmap (an "
+          "OpenEXR of formulas.sky.sky_world_latlong; 0.6 and 3 share envmap's uv convention and to_world) "
+          "instead of sunsky, which is black below the horizon, and a sun_sky's sun as a directional light. "
+          "Remaining: the Preetham shape of both hemispheres, as for pbrt and Mitsuba 3 (entries above).",
+          "bench.py --scene \"luxcore twosided\" --targets mitsuba-0.6,mitsuba-3 --no-knobs: mitsuba-0.6 "
+          "6.79 -> 26.71 dB aligned (floor 29.25; mitsuba-3 26.71); lux1 fullcornell 7.01 -> 16.27 (floor "
+          "23.09; mitsuba-3 16.27); tests/test_mitsuba_rows_sky06.py.",
+          kind="renderer", partial=True,
+          when=all_of(warned("Mitsuba 0.6 envmap"), short_above(1.0))),
+    Cause("lux1 fullcornell", "mitsuba-0.6",
+          "substrate textured Ks as a tint: its zero texels lose LuxCore's Schlick grazing reflection",
+          "the green wall's substrate Ks is a binary image (76% of texels 0, 24% 255); the reader keeps it "
+          "as the tint of a 1.49-IOR coat, so where Ks is 0 Mitsuba's coat reflects nothing and the wall is "
+          "pure green (R = B = 0); LuxCore's glossy2 takes Ks as Schlick's F0, whose (1 - cos)^5 term "
+          "reflects the bright sky at every texel, so its wall saturates white in all three channels.",
+          "the written file with material_18's specular_reflectance removed (an untinted 1.49 coat): "
+          "16.27 -> 18.66 dB aligned, every 16x16 block of the green wall's squared error 0 (int_ior 5.83 "
+          "untinted 18.66; a blendbsdf by Ks of that plastic and a white mirror, LuxCore's F0 = 1 texels: "
+          "18.65). The Mitsuba 3 file, same figures.",
+          fix="importers/luxrender/materials.py (and luxcore) glossy with a textured ks: an untinted coat "
+              "(or a mix by ks of the F0-0 coat and a mirror), not ks as the tint.",
+          partial=True,
+          when=all_of(warned("read as the tint of the canonical coat's IOR"),
+                      output_has('<ref name="specularReflectance" id="Ks-map-green"/>'))),
+    Cause("lux1 fullcornell", "mitsuba-*",
+          "pixel-filter tail: splatted by Mitsuba, sampled by LuxCore (exact zeros beside clipped edges)",
+          "both renderers filter with the same gaussian (LuxRender xwidth 2, alpha 2 = Mitsuba stddev 0.5) "
+          "and agree in the mean, but Mitsuba gives every pixel within 2 px of a bright edge its small "
+          "weight of each sample while LuxCore's tail comes from few samples: 1.5-2 px from an edge most "
+          "LuxCore pixels are exactly 0. In 8-bit sRGB a leak of 0.01-1 beside fullcornell's clipped "
+          "(radiance ~4000) sky and walls is 25-255 where the reference has 0: the one-pixel outlines of "
+          "the red wall, the chart patches and the plastic monkey.",
+          "the written file with the green fix above (18.66 dB): 96% of its squared error is in the 594 "
+          "pixels where the reference is exactly 0 in a channel and Mitsuba is not; those set to 0: 32.7 "
+          "(as written: 51% of the error, 16.27 -> 19.38). A LuxCore edge scene (a 1000-radiance quad, "
+          "32 px, 256 spp, threads=1, GAUSSIAN 2/alpha 2, its Mitsuba 3 export): the column 1.7 px beyond "
+          "the edge has mean 0.20 in LuxCore and 0.29 in Mitsuba, exactly 0 in 86% of LuxCore's rows and "
+          "in none of Mitsuba's. Not the cause: the edge positions (box-filtered 384 px renders of both "
+          "put the red wall's edges in the same pixel); the filter's width (Mitsuba box 11.77 dB, gaussian "
+          "stddev 0.25 14.26, 0.4 15.80, tent 15.18, tent radius 1.5 16.20, as written 16.27).",
+          kind="renderer", partial=True, when=short_above(1.0)),
+    Cause("lux1 fullcornell", "mitsuba-*", "LuxRender imagemap gamma 2.2 of an 8-bit JPEG read as sRGB",
+          "the colour chart (jpgtestimage.jpg, LuxRender imagemap gamma 2.2 by default) is written as a "
+          "Mitsuba bitmap read as sRGB (warned): its dark texels (JPEG noise 1-6 of 255 in the blue patch's "
+          "red) decode to ~1e-3 in Mitsuba and to ~1e-4 or 0 in LuxCore.",
+          "on the written file with the green fix (18.66 dB): the JPEG as a linear EXR of (v/255)^2.2 read "
+          "raw: 19.14; as that EXR rounded to 8 bits (consistent with LuxCore storing the decoded texels in "
+          "bytes, which crushes v < 21 to 0): 19.45. The PNG map the same way: 18.66 (unchanged).",
+          fix="exporters/mitsuba/textures.py image: a linear copy (x^gamma) of an 8-bit image whose gamma is "
+              "not sRGB, read raw, as the envmap's _gamma_baked (a PNG through core/png.py; a JPEG needs a "
+              "decoder the add-on lacks without bpy).",
+          partial=True, when=all_of(warned("'Kd-map-jpgdiffuse': gamma 2.2 read as sRGB"), short_above(1.0))),
+    Cause("luxcore simple-mat", "mitsuba-0.6", "Mitsuba 3's 0.x upgrade reads a bitmap's uoffset with uscale",
+          "the 0.6 file maps the images with uscale/vscale 2/-2 and uoffset/voffset 0.25/2.25, which 0.6 "
+          "applies as uv' = s uv + o (src/librender/texture.cpp Texture2D::eval); Mitsuba 3.9.1, which "
+          "renders the 0.6 file here, upgrades them to uv' = s (uv + o) (measured on a gradient bitmap), so "
+          "the textures are shifted in the bench's 0.6 render only.",
+          "the 0.6 file with the four floats replaced by the equivalent toUV matrix: 17.52 -> 19.67 dB "
+          "aligned (the Mitsuba 3 file: 19.68; floor 20.44). Not the cause: 0.6's null stand-in (a "
+          "dielectric of IOR 1/1, now an opacity mask): 17.51.",
+          kind="renderer",
+          fix="bench/render.py _mitsuba_fix_text: for a 0.x file, an offset o with scale s rewritten o/s "
+              "(or as to_uv), so that Mitsuba 3's upgrade computes s uv + o.",
+          when=all_of(output_has('name="uoffset"'), output_has('name="uscale" value="2"'), short_above(1.0))),
 
 ]
 
