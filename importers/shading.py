@@ -367,10 +367,22 @@ class Graph(TextureNodes):
 
     def conductor(self, p, x, y, normal=None):
         """Metallic BSDF with the physical-conductor Fresnel; a grey ``specular_reflectance`` as a
-        Mix with a black Diffuse (exact), a coloured one folded into IOR/Extinction."""
-        n = self.node("ShaderNodeBsdfMetallic", x, y)
+        Mix with a black Diffuse (exact), a coloured one folded into IOR/Extinction.  A perfect
+        reflector (eta = k = 0: Mitsuba's preset ``none``, LuxCore/LuxRender ``mirror``) is a Glossy
+        BSDF of colour ``specular_reflectance`` (Cycles' Glossy has no Fresnel: exact, a texture
+        too); the Metallic BSDF dropped a textured factor (lux1 fullcornell's green mirror
+        monkey, Kr (0.147, 0.458, 0.185), rendered a white mirror)."""
         ek = self.metal_eta_k(p)
         sr = p.get("specular_reflectance", 1.0)
+        if self._perfect_reflector(p):
+            g = self.node("ShaderNodeBsdfGlossy", x, y)
+            g.distribution = self._distribution(p) if p.get("alpha_u", 0.0) else "GGX"
+            g.inputs["Roughness"].default_value = self._roughness(p)
+            g.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+            self.set_input(g.inputs["Color"], sr, x - X0, y)
+            self._normal(g, normal)
+            return g
+        n = self.node("ShaderNodeBsdfMetallic", x, y)
         grey = self._grey(sr)
         out = n
         if grey is not None and grey != 1.0:
@@ -404,6 +416,17 @@ class Graph(TextureNodes):
         n.inputs["Roughness"].default_value = self._roughness(p)
         self._normal(n, normal)
         return out
+
+    @staticmethod
+    def _perfect_reflector(p):
+        """Mitsuba's preset ``none`` (F = 1; the Lux readers' mirror) or eta = k = 0 given as RGB."""
+        if p.get("eta") is None and p.get("k") is None:
+            return p.get("preset") == "none"
+        try:
+            return all(float(c) == 0.0 for v in (p.get("eta"), p.get("k"))
+                       for c in (v if isinstance(v, (tuple, list)) else (v,)))
+        except (TypeError, ValueError):
+            return False
 
     @staticmethod
     def _grey(v):

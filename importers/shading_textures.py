@@ -57,6 +57,26 @@ def value_float(v, report) -> float:
     return float(sum(rgb) / 3.0)
 
 
+def image_gamma(params):
+    """The decoding exponent of an image texture: ``gamma`` g > 0 (LuxCore / LuxRender imagemap,
+    Mitsuba bitmap: the stored value v means v^g; Mitsuba's -1 is sRGB), pbrt-v4's ``encoding``
+    "linear" (1) or "gamma g"; None for sRGB or nothing set (Blender's colour space of the file)."""
+    g = params.get("gamma")
+    if isinstance(g, (int, float)) and not isinstance(g, bool):
+        return float(g) if g > 0 else None
+    enc = params.get("encoding")
+    if isinstance(enc, str):
+        e = enc.strip().lower()
+        if e == "linear":
+            return 1.0
+        if e.startswith("gamma"):
+            try:
+                return float(e.split()[1])
+            except (IndexError, ValueError):
+                return None
+    return None
+
+
 class TextureNodes:
     """Needs ``self.node``, ``self.link``, ``self.scene``, ``self.report``, ``self.images``,
     ``self.tex_cache`` (see ``shading.Graph``)."""
@@ -114,13 +134,14 @@ class TextureNodes:
         if tex.kind == "image":
             n = self.node("ShaderNodeTexImage", x, y)
             n.label = tex.name
-            img = self.image(p.get("filename", ""), tex.value_type == "float")
+            gamma = image_gamma(p)
+            img = self.image(p.get("filename", ""), tex.value_type == "float" or gamma is not None)
             if img is not None:
                 n.image = img
             vec = self._uv_vector(tex, x, y)
             if vec is not None:
                 self.link(vec, n.inputs["Vector"])
-            return self._image_channel(tex, n, x, y)
+            return self._image_channel(tex, n, x, y, gamma)
         if tex.kind == "checkerboard":
             n = self.node("ShaderNodeTexChecker", x, y)
             n.label = tex.name
@@ -298,27 +319,36 @@ class TextureNodes:
         self.link(wave, out.inputs[1])
         return out.outputs[0]
 
-    def _image_channel(self, tex, n, x, y):
+    def _image_channel(self, tex, n, x, y, gamma=None):
         """The socket of an Image Texture node ``n`` for the canonical ``channel`` (LuxCore's
         imagemap ``channel``: alpha, red, green, blue, mean; default/rgb: the colour).  Without
         it luxcore simple-mat's mix by ``imagemap_alpha`` weighed by the image's (white) RGB:
         its black cut-out shapes rendered white (18.11 -> 19.42 dB aligned at 128x96, 64 spp)."""
         ch = str(tex.params.get("channel", "") or "").lower()
-        if ch in ("", "default", "rgb"):
-            return n.outputs["Color"]
         if ch == "alpha":
-            return n.outputs["Alpha"]
+            return n.outputs["Alpha"]       # not gamma-decoded (LuxCore decodes the colour only)
+        colour = n.outputs["Color"]
+        if gamma is not None and gamma != 1.0:
+            # the stored values decoded as v^gamma (the image is read Non-Color): exact, where
+            # Blender's sRGB curve for LuxRender's gamma 2.2 was 16x too bright at 3/255 (lux1
+            # fullcornell's jpg, lit ~1000x, turned its black channels grey)
+            g = self.node("ShaderNodeGamma", x + X0 // 3, y)
+            g.inputs["Gamma"].default_value = float(gamma)
+            self.link(colour, g.inputs["Color"])
+            colour = g.outputs["Color"]
+        if ch in ("", "default", "rgb"):
+            return colour
         if ch in ("red", "green", "blue"):
             sep = self.node("ShaderNodeSeparateColor", x + X0 // 2, y)
-            self.link(n.outputs["Color"], sep.inputs[0])
+            self.link(colour, sep.inputs[0])
             return sep.outputs[("red", "green", "blue").index(ch)]
         if ch == "mean":
             avg = self.node("ShaderNodeVectorMath", x + X0 // 2, y, operation="DOT_PRODUCT")
-            self.link(n.outputs["Color"], avg.inputs[0])
+            self.link(colour, avg.inputs[0])
             avg.inputs[1].default_value = (1.0 / 3.0,) * 3
             return avg.outputs["Value"]
         self.report.warn("approximated-texture", f"texture {tex.name!r}: image channel {ch!r} shown as its colour")
-        return n.outputs["Color"]
+        return colour
 
     def image(self, filename, non_color):
         import bpy

@@ -9,6 +9,7 @@
 * An image texture's ``channel`` (LuxCore imagemap ``channel = alpha``) picks the node's output,
   and one file read as colour and as float gets two datablocks (the float one's Non-Color showed
   the colour texture unlinearised): luxcore simple-mat 18.11 -> 19.43 dB aligned (floor 20.44).
+  A numeric ``gamma`` (LuxCore's default 2.2) decodes the raw value as v^gamma, not sRGB.
 * A coated_diffuse with a coloured coat tint (LuxCore glossy2 ks (0, 0.5, 0)) is a Schlick coat
   (Metallic BSDF F82 with a white edge tint) over the base x (1 - F0): 19.43 -> 20.38 dB aligned.
 """
@@ -132,16 +133,44 @@ scene.objects.b.material = green
     return tmp_path / "s.cfg"
 
 
-def test_image_channel_and_one_datablock_per_colour_space(blender, tmp_path):
+def _image_nodes(bpy):
+    return {n.label: n for m in bpy.data.materials if m.node_tree
+            for n in m.node_tree.nodes if n.bl_idname == "ShaderNodeTexImage"}
+
+
+def test_image_channel_and_gamma(blender, tmp_path):
+    """LuxCore imagemap: ``channel = alpha`` is the node's Alpha output; gamma 2.2 (LuxCore's
+    default) is the raw value to the power 2.2 (a Gamma node on a Non-Color image), not sRGB."""
     _build(blender, _luxcore_scene(tmp_path))
-    tex = {n.label: n for m in blender.data.materials if m.node_tree
-           for n in m.node_tree.nodes if n.bl_idname == "ShaderNodeTexImage"}
+    tex = _image_nodes(blender)
     cut, col = tex["cut"], tex["col"]
     assert cut.outputs["Alpha"].is_linked and not cut.outputs["Color"].is_linked
     assert cut.outputs["Alpha"].links[0].to_node.bl_idname == "ShaderNodeMixShader"
-    assert cut.image != col.image
-    assert cut.image.colorspace_settings.name == "Non-Color"
-    assert col.image.colorspace_settings.name == "sRGB"
+    assert col.image.colorspace_settings.name == "Non-Color"
+    g = col.outputs["Color"].links[0].to_node
+    assert g.bl_idname == "ShaderNodeGamma" and g.inputs["Gamma"].default_value == pytest.approx(2.2)
+
+
+def test_one_image_datablock_per_colour_space(blender, tmp_path):
+    """One file read as a colour texture (sRGB) and as a float texture (Non-Color): two
+    datablocks (one shared datablock turned the colour texture Non-Color)."""
+    from PIL import Image
+    Image.fromarray(np.full((4, 4, 3), 128, np.uint8)).save(tmp_path / "t.png")
+    src = tmp_path / "s.pbrt"
+    src.write_text("""LookAt 0 0 5  0 0 0  0 1 0
+Camera "perspective"
+WorldBegin
+Texture "c" "spectrum" "imagemap" "string filename" "t.png"
+Texture "f" "float" "imagemap" "string filename" "t.png"
+Material "matte" "texture Kd" "c" "texture bumpmap" "f"
+Shape "trianglemesh" "integer indices" [0 1 2] "point P" [-1 -1 0 1 -1 0 0 1 0]
+WorldEnd
+""")
+    _build(blender, src)
+    tex = _image_nodes(blender)
+    assert tex["c"].image != tex["f"].image
+    assert tex["c"].image.colorspace_settings.name == "sRGB"
+    assert tex["f"].image.colorspace_settings.name == "Non-Color"
 
 
 def test_coloured_coat_tint_is_a_schlick_coat(blender, tmp_path):
