@@ -834,26 +834,27 @@ CAUSES: list = [
     Cause("luxcore alloy", "luxcore", "metal2 n/k: the reader's exact-Fresnel fit written back as n/k",
           "LuxCore's GeneralEvaluate (slg fresneltexture.cpp) clamps sin^2 of a real-Snell angle at 1 for "
           "n < 1: metal2's default n = k = 0.5 reflects 0.20 at 60 degrees (0.49 with the exact Fresnel). "
-          "The reader reads it as eta 2.692, k 0, the conductor whose exact curve is nearest (0.034 RMS); "
+          "The reader reads it as eta 2.618, k 0, the conductor of the same R0 whose exact curve is nearest "
+          "(0.035 RMS); "
           "the LuxCore writer writes that pair back as n/k, which LuxCore evaluates exactly (k 0, eta >= 1), "
           "so the round trip renders the fitted curve, not LuxCore's curve of 0.5/0.5 (a mid-angle bump "
           "no conductor has).",
-          "the written scene.scn with its two n/k lines removed (LuxCore's default back): 35.26 -> 36.37 dB "
-          "(floor 36.41), mean x1.008 -> x0.999; the source with n 2.692, k 0 on both metal2: 35.15 dB from "
-          "the source at another seed (floor 36.25); n 2.62 / 2.5 instead: 35.24 / 35.20 (not the fit's eta).",
+          "the written scene.scn with its n/k lines removed (LuxCore's default back): 35.34 -> 36.37 dB "
+          "(floor 36.40), mean x1.005 -> x0.999; the source with n 2.62, k 0 on both metal2: 35.24 dB from "
+          "the source at another seed (floor 36.25); n 2.69 / 2.5 instead: 35.15 / 35.20 (not the fit's eta).",
           fix="exporters/luxcore/materials.py _metal2: when the source is a LuxCore metal2 and eta/k equal "
               "formulas.lux_fresnel.exact_eta_k_for_lux of its recorded n/k (0.5 when absent; the reader keeps "
               "fitted n/k in the source record), write the recorded n/k back (none for the default).",
           partial=True,
-          when=all_of(output_matches(r"\.n = 2\.6923809", "metal2 n 2.692 (the fit of 0.5)"), short_above(0.5))),
+          when=all_of(output_matches(r"\.n = 2\.618033", "metal2 n 2.618 (the fit of 0.5)"), short_above(0.5))),
     Cause("luxcore alloy", "luxrender", "metal2 as a fresnelcolor of the same R0: another LuxCore curve",
           "the LuxRender writer writes the conductor as a fresnelcolor whose Kr keeps the normal-incidence "
           "reflectance (warned); ParseLXS hands it to LuxCore's fresnelcolor, which evaluates GeneralEvaluate "
-          "with n = ApproxN(Kr), k = ApproxK(Kr) (2.31, 0.86 for Kr 0.157): a curve 0.039 RMS from that of "
+          "with n = ApproxN(Kr), k = ApproxK(Kr) (2.25, 0.83 for Kr 0.1475): a curve 0.039 RMS from that of "
           "metal2's n = k = 0.5 (cosine-weighted).",
-          "the LuxCore source with both metal2 given that fresnelcolor (Kr 0.1565, as written now): 34.74 dB "
-          "from the source at another seed (floor 36.25), mean x1.011; Kr 0.1475 (R0 0.2, as written before "
-          "the reader's fit): 34.88; the bench row 34.85 -> 34.71 (floor 36.41).",
+          "the LuxCore source with both metal2 given that fresnelcolor (Kr 0.1475, as written): 34.88 dB "
+          "from the source at another seed (floor 36.25), mean x1.009; the bench row 34.85 (floor 36.40), "
+          "unchanged by the reader's fit (R0 kept).",
           fix="exporters/luxrender/materials.py: write metal2's eta/k as a constant-n/k fresnel texture (a "
               "written .nk file through fresnelname, as spectral eta/k are) instead of a same-R0 fresnelcolor; "
               "not measured through ParseLXS. Exact only with the source's own n/k (see the luxcore entry).",
@@ -927,6 +928,55 @@ CAUSES: list = [
           fix="bench/render.py _mitsuba_fix_text: for a 0.x file, an offset o with scale s rewritten o/s "
               "(or as to_uv), so that Mitsuba 3's upgrade computes s uv + o.",
           when=all_of(output_has('name="uoffset"'), output_has('name="uscale" value="2"'), short_above(1.0))),
+
+    # cycles-rows helper (session 4): the Blender import rendered by Cycles; every figure from the
+    # saved imported.blend (bench/render.py render_file(..., "cycles")) against the bench's reference,
+    # 128 px wide, 64 spp unless said; bench --targets pbrt-v4,blender --no-knobs into /tmp/cycles-rows-bench
+    Cause("veach-mis (mitsuba3)", "blender",
+          "Cycles' own noise: the sphere lights are tessellated mesh lights",
+          "after the fixes (importers/shading.py: specular_reflectance 0.3 as an exact Mix with a black "
+          "Diffuse instead of the fold into IOR/Extinction, whose dielectric-like curve rose to 1 at "
+          "grazing: the rough plates 1.3x too bright; one-sided emitters sampled on their front only) "
+          "the render has the source's brightness and converges to the reference: what is left is "
+          "Cycles' noise at equal spp. Its seed-to-seed PSNR is far below Mitsuba's: the three "
+          "sphere emitters (radius 1 / 0.5 / 0.05, radiance 7.6 / 30 / 3040) are 3968-triangle "
+          "display meshes that Cycles samples triangle by triangle, where Mitsuba samples each "
+          "sphere's visible cone; and Cycles importance-samples the tent filter (one pixel per sample) "
+          "where Mitsuba splats it.",
+          "26.38 -> 27.99 dB with the Mix (1024 spp: fold 29.64, Mix 33.72), -> 28.51 with front-only "
+          "sampling (bench, floor 33.81, mean x1.003); Cycles at 256 / 1024 spp 32.10 / 33.59; Cycles' "
+          "seed-to-seed 26.23 -> 27.35 (Mitsuba 33.81); the three spheres replaced by Blender point "
+          "lights of their radius (Cycles' sphere lights, soft falloff off; the walls x1.00): seed-to-"
+          "seed 31.61. A Blender sphere light for a sphere shape with an area emitter "
+          "(importers/blender_builder.py) would take most of the gap; not done (the builder is not this "
+          "helper's).",
+          kind="renderer", when=all_of(ratio_between(0.97, 1.03), short_above(1.0))),
+    Cause(("cornell-box (mitsuba3)", "veach-bidir (mitsuba3)", "luxcore twosided"), "blender",
+          "Cycles' own noise at equal spp (above the source renderer's)",
+          "the brightness matches and Cycles at 8x the spp passes the noise floor: the shortfall is "
+          "Cycles' sampling noise at the bench's 64 spp (its filter importance-sampled, one pixel per "
+          "sample, against Mitsuba's splatted tent and LuxCore's filter), not the conversion.",
+          "cornell-box: 34.93 dB at 64 spp, 38.40 at 512 (floor 36.39), mean x0.998, Cycles' seed-to-"
+          "seed 33.88; veach-bidir: 17.28 at 64 spp (16.87 before front-only emitter sampling), 19.26 "
+          "at 512 (floor 18.03), x0.98, seed-to-seed 16.79; luxcore twosided: 28.21 aligned at 64 spp, "
+          "30.72 at 512 (floor 29.25), x0.989, seed-to-seed 28.22 (29.08 in the bench after front-only "
+          "emitter sampling).",
+          kind="renderer", when=all_of(ratio_between(0.97, 1.03), short_above(1.0))),
+    Cause("lux1 fullcornell", "blender",
+          "LuxCore keeps a gamma-decoded 8-bit image in 8 bits (the JPEG chart's dark texels)",
+          "the colour chart (jpgtestimage.jpg, imagemap gamma 2.2) is lit ~1000x and clipped white "
+          "except where a channel is near 0: there LuxCore (ParseLXS) shows 0 where Cycles shows the "
+          "decoded value. The Blender view now decodes v^2.2 exactly (it showed the sRGB curve, 16x too "
+          "bright at 3/255: importers/shading_textures.py, done); LuxCore's texels behave as if rounded "
+          "to 8 bits after the decoding (v < 21 of 255 -> 0), as the mitsuba-rows helper found for the "
+          "Mitsuba row.",
+          "per object (a ray-cast id map): the chart held 48% of the error (mse 3948, floor 1424); the "
+          "gamma decoding 20.63 -> 21.71 dB aligned (floor 23.09; bench), the chart's mse 2116; the "
+          "decoded value rounded to 1/255 in the shader (Vector Math multiply-add, floor, scale after the "
+          "Gamma node): 22.25, the chart's mse 1333. The rest (the red wall 963 against 883, the png "
+          "wall, the green substrate wall 351 against 0: all clipped white in the reference) is within "
+          "1 dB.",
+          kind="renderer", partial=True, when=short_above(1.0)),
 
 ]
 
