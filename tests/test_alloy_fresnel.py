@@ -44,19 +44,21 @@ def _rms(a, b):
 
 def test_fit_of_the_default_pair():
     e, k, rms, mx = lux_fresnel.exact_eta_k_for_lux(0.5, 0.5)
-    assert 2.6 < e < 2.8 and k == 0.0
+    assert 2.6 < e < 2.7 and k == 0.0
+    assert abs(fresnel.conductor_r0(e, k) - fresnel.conductor_r0(0.5, 0.5)) < 1e-12    # R0 kept
     lux = lux_fresnel.lux_conductor_reflectance(MU, 0.5, 0.5)
-    assert _rms(fresnel.conductor_reflectance(MU, e, k), lux) < 0.035 < rms + 0.01
+    fitted = _rms(fresnel.conductor_reflectance(MU, e, k), lux)
+    assert fitted < 0.036 and abs(fitted - rms) < 0.005 and mx < 0.065
     assert _rms(fresnel.conductor_reflectance(MU, 0.5, 0.5), lux) > 0.2     # unfitted
-    assert mx < 0.065
     # a pair LuxCore evaluates exactly is kept; RGB stays RGB
     assert lux_fresnel.exact_eta_k_for_lux(2.6, 0.0)[:2] == (2.6, 0.0)
     e3, k3, _, _ = lux_fresnel.exact_eta_k_for_lux((0.5, 0.5, 0.5), 0.5)
     assert isinstance(e3, tuple) and len(e3) == 3 and e3 == (e,) * 3 and k3 == (0.0,) * 3
-    # a gold-like pair: the fit is closer to LuxCore's curve than the pair itself
+    # a gold-like pair: the fit is closer to LuxCore's curve than the pair itself, R0 kept
     eg, kg, rg, _ = lux_fresnel.exact_eta_k_for_lux(0.2, 3.5)
     luxg = lux_fresnel.lux_conductor_reflectance(MU, 0.2, 3.5)
-    assert rg < 0.003 < _rms(fresnel.conductor_reflectance(MU, 0.2, 3.5), luxg)
+    assert rg < 0.004 < 0.01 < _rms(fresnel.conductor_reflectance(MU, 0.2, 3.5), luxg)
+    assert abs(fresnel.conductor_r0(eg, kg) - fresnel.conductor_r0(0.2, 3.5)) < 1e-12
 
 
 def test_alloy_metal2_read_as_the_fitted_pair():

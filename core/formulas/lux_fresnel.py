@@ -23,7 +23,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .fresnel import _out, conductor_reflectance
+from .fresnel import R_MAX, conductor_r0, conductor_reflectance
 
 #: below this RMS (cosine-weighted, absolute reflectance) LuxCore's curve is the exact one
 EXACT_RMS = 2e-3
@@ -59,47 +59,53 @@ def _rms(curve, target):
     return np.sqrt((((curve - target) ** 2) * _W).sum(-1))
 
 
+def _k_for_r0(eta, r0):
+    """The k >= 0 with conductor_r0(eta, k) = r0 (0 where eta alone already reflects more)."""
+    return np.sqrt(np.maximum(r0 * (eta + 1.0) ** 2 - (eta - 1.0) ** 2, 0.0) / (1.0 - r0))
+
+
 @lru_cache(maxsize=256)
 def _fit_one(eta: float, k: float):
-    """(eta', k', rms) for one channel: vectorised grid search, then 4 local refinements."""
+    """(eta', k', rms) for one channel: LuxCore's curve is exact at normal incidence, so the
+    fit keeps R0 and searches the one-parameter family of conductors of that R0, eta' from
+    (1 - sqrt R0)/(1 + sqrt R0) (largest k) to (1 + sqrt R0)/(1 - sqrt R0) (k = 0): a grid
+    of 256 in log eta', then 4 local grids of 41 shrinking 8x each time."""
     target = lux_conductor_reflectance(_MU, eta, k)
-    le = np.linspace(np.log(0.01), np.log(30.0), 97)         # log eta
-    lk = np.linspace(np.log(1e-3), np.log(30.0), 96)          # log k, plus k = 0 below
+    r0 = min(float(conductor_r0(eta, k)), R_MAX)
+    sr = np.sqrt(r0)
+    lo, hi = np.log(max((1.0 - sr) / (1.0 + sr), 1e-6)), np.log(min((1.0 + sr) / (1.0 - sr), 1e6))
+    grid = np.linspace(lo, hi, 256)
     best = (np.inf, eta, k)
-    span_e, span_k = 1.5 * (le[1] - le[0]), 1.5 * (lk[1] - lk[0])
+    step = grid[1] - grid[0]
     for it in range(5):
-        if it == 0:
-            e_grid = np.exp(le)
-            k_grid = np.concatenate(([0.0], np.exp(lk)))
-        else:
-            ce, ck = np.log(best[1]), np.log(max(best[2], 1e-3))
-            e_grid = np.exp(np.linspace(ce - span_e, ce + span_e, 21))
-            k_grid = np.exp(np.linspace(ck - span_k, ck + span_k, 21))
-            if best[2] <= 1e-3:
-                k_grid = np.concatenate(([0.0], k_grid))
-            span_e, span_k = span_e / 4.0, span_k / 4.0
-        err = _rms(conductor_reflectance(_MU[None, None, :], e_grid[:, None, None],
-                                         k_grid[None, :, None]), target)
-        i, j = np.unravel_index(np.argmin(err), err.shape)
-        if err[i, j] < best[0]:
-            best = (float(err[i, j]), float(e_grid[i]), float(k_grid[j]))
+        if it:
+            grid = np.clip(np.linspace(np.log(best[1]) - 2 * step, np.log(best[1]) + 2 * step, 41), lo, hi)
+            step = grid[1] - grid[0]
+        e_grid = np.exp(grid)
+        k_grid = _k_for_r0(e_grid, r0)
+        k_grid[k_grid < 1e-6] = 0.0     # the dielectric end (rounding leaves ~1e-8; R0 moves < 1e-12)
+        err = _rms(conductor_reflectance(_MU[None, :], e_grid[:, None], k_grid[:, None]), target)
+        i = int(np.argmin(err))
+        if err[i] < best[0]:
+            best = (float(err[i]), float(e_grid[i]), float(k_grid[i]))
     return best[1], best[2], best[0]
 
 
 def exact_eta_k_for_lux(eta, k):
-    """LuxCore n/k -> (eta', k', rms, max_abs): the conductor whose exact Fresnel curve is
-    nearest (least squares, cosine-weighted over the hemisphere) LuxCore's curve of n/k.
+    """LuxCore n/k -> (eta', k', rms, max_abs): the conductor of the same normal-incidence
+    reflectance R0 (where LuxCore's curve is exact) whose exact Fresnel curve is nearest
+    (least squares, cosine-weighted over the hemisphere) LuxCore's curve of n/k.
 
-    Method: per channel, a grid over log eta' in [0.01, 30] and k' in {0} U [1e-3, 30] (97 x 97),
-    then four 21 x 21 local grids shrinking 4x each time; a channel whose own exact curve is
-    already within ``EXACT_RMS`` of LuxCore's (k = 0 with eta >= 1, R0 alone) is returned
-    unchanged.  Deterministic; cached per (eta, k).
+    Method: per channel, a search over the conductors of that R0 (``_fit_one``); a channel
+    whose own exact curve is already within ``EXACT_RMS`` of LuxCore's (k = 0 with eta >= 1)
+    is returned unchanged, and so is one the fit does not bring closer.  Deterministic;
+    cached per (eta, k).  R0 is kept to 1e-12.
     Error: the cosine-weighted RMS and the largest absolute difference of the curves are
-    returned (never worse than the unfitted pair's).  Measured: 0.034 / 0.061 for metal2's
-    default n = k = 0.5 (eta' 2.692, k' 0; the unfitted pair 0.210 / 0.419); 0.0004 / 0.0011 for
+    returned (never worse than the unfitted pair's).  Measured: 0.035 / 0.058 for metal2's
+    default n = k = 0.5 (eta' 2.618, k' 0; the unfitted pair 0.210 / 0.419); 0.0025 / 0.0050 for
     gold-like n 0.2, k 3.5 (unfitted 0.015 / 0.036).  Over eta in [0.05, 5] x k in {0} U [0.05, 6]
-    (14 x 14 pairs): median RMS 0.003 (unfitted 0.024), worst 0.022 for k >= 1 (eta 2.5, k 6;
-    unfitted 0.038) and 0.24 overall at eta 0.6, k 0.075 (unfitted 0.28), where LuxCore's curve
+    (14 x 14 pairs): median RMS 0.006 (unfitted 0.024), worst 0.040 for k >= 1 (eta 1.7, k 6;
+    unfitted 0.043) and 0.28 overall at eta 0.42, k 0.075 (unfitted 0.31), where LuxCore's curve
     jumps towards 1 past the real part's critical angle, a shape no conductor has.
     Domain eta > 0, k >= 0; floats, tuples or arrays (broadcast together, returned as given)."""
     e = np.asarray(eta, dtype=np.float64)

@@ -287,7 +287,7 @@ def _as_exact_fresnel(name, params, report, loc):
     Fresnel curve (FresnelTexture::GeneralEvaluate, formulas.lux_fresnel), not the exact one
     that pbrt, Mitsuba and Cycles use; e.g. the default n = k = 0.5 reflects 0.20 at 60 degrees
     in LuxCore, 0.49 with the exact Fresnel, and luxcore alloy's metal floor rendered twice as
-    bright in Mitsuba 3 (25.49 -> 36.27 dB aligned with eta/k fitted, floor 36.25).  So the
+    bright in Mitsuba 3 (25.49 -> 36.36 dB aligned with eta/k fitted, floor 36.25; 96x128).  So the
     canonical eta/k are the pair whose exact curve is nearest LuxCore's (warned with its error);
     a pair LuxCore evaluates exactly (k = 0, eta >= 1) is kept.  True when eta/k were replaced."""
     eta, k = params.get("eta"), params.get("k")
