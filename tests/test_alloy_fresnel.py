@@ -90,7 +90,7 @@ scene.lights.sky.color = 1 1 1
 
 def test_default_metal2_plane_renders_as_in_luxcore(tmp_path):
     """A default metal2 plane seen at 55-85 degrees under a white sky: Mitsuba 3 of the conversion
-    x1.017 of LuxCore (32 px, 32 spp); with n/k written as read (0.5, 0.5) it was x1.98."""
+    x1.001 of LuxCore (32 px, 32 spp); with n/k written as read (0.5, 0.5) it was x1.98."""
     (tmp_path / "plane.scn").write_text(PLANE_SCN)
     (tmp_path / "plane.cfg").write_text("scene.file = plane.scn\nfilm.width = 32\nfilm.height = 32\n"
                                         "path.maxdepth = 4\n")
