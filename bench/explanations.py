@@ -947,9 +947,10 @@ CAUSES: list = [
           "sampling (bench, floor 33.81, mean x1.003); Cycles at 256 / 1024 spp 32.10 / 33.59; Cycles' "
           "seed-to-seed 26.23 -> 27.35 (Mitsuba 33.81); the three spheres replaced by Blender point "
           "lights of their radius (Cycles' sphere lights, soft falloff off; the walls x1.00): seed-to-"
-          "seed 31.61. A Blender sphere light for a sphere shape with an area emitter "
-          "(importers/blender_builder.py) would take most of the gap; not done (the builder is not this "
-          "helper's).",
+          "seed 31.61, and, visible to the camera, 30.54 / 31.42 dB from the source at seeds 2 / 3 "
+          "(mean x1.02 / x1.01) against 28.51 as meshes. A Blender sphere light for a sphere shape with "
+          "an area emitter (importers/blender_builder.py) would take half the gap; not done (the builder "
+          "is not this helper's).",
           kind="renderer", when=all_of(ratio_between(0.97, 1.03), short_above(1.0))),
     Cause(("cornell-box (mitsuba3)", "veach-bidir (mitsuba3)", "luxcore twosided"), "blender",
           "Cycles' own noise at equal spp (above the source renderer's)",
