@@ -979,6 +979,60 @@ CAUSES: list = [
           "1 dB.",
           kind="renderer", partial=True, when=short_above(1.0)),
 
+    # pbrt-rows helper (session 4): one change at a time on the written pbrt-v3 files (/tmp/pbrt-rows*,
+    # bench/render.py at the bench's 128 px, 64 spp; rs_pbrt now really at 64 spp: bench/pbrt_text.py
+    # sampler_statement, before which every scene without "pixelsamples" rendered 16 spp)
+    Cause("veach-mis (mitsuba3)", "pbrt-v3", "Beckmann lobes as GGX (no pbrt-v3 material has Beckmann)",
+          "with rs_pbrt at the asked spp its own noise is below Mitsuba's (seed floor 34.9-37.0 against "
+          "33.81), so the row's gap is systematic: almost all of it is the BSDF as written (Beckmann alpha "
+          "as the GGX alpha of the same median cone, the factor 0.3 folded into eta/k); the rest is the "
+          "two renderers on the same BSDF. pbrt-v3's metal, uber, substrate and plastic are all "
+          "Trowbridge-Reitz; its tabulated `fourier` material cannot resolve the alpha 0.01 plate.",
+          "128x72, 64 spp: Mitsuba 3 rendering the source with the BSDF as written (GGX, alpha x0.8326, "
+          "eta 3.085/2.232/2.000, k 0, no factor) is 27.84 dB from the source (x0.998; its floor 33.63); "
+          "the pbrt-v3 render is 30.28 / 30.73 dB (seeds 0 / 2) from that Mitsuba render and 25.81 / 26.01 "
+          "from the source (x0.987-0.991); rs_pbrt seeds 0/1/2 against each other 34.99 / 34.86 / 36.99.",
+          partial=True,
+          fix="exporters/pbrt/materials.py _roughness: only a better GGX alpha for Beckmann is left (the "
+              "lobe shapes differ; formulas.roughness.beckmann_to_ggx_alpha quantile) -- not a pbrt feature",
+          when=all_of(warned("Beckmann alpha written as the Trowbridge-Reitz alpha"), short_above(1.0))),
+    Cause("luxcore bump-proc", "pbrt-v3", "pbrt-v3 band-limits the fbm and the bump's differences to the pixel footprint",
+          "with the fbm's texture space now right for pbrt-v3 (the CTM at the Texture is world -> texture in "
+          "pbrt-v3, its inverse in pbrt-v4: exporters/pbrt/textures.py _texture_space; it was the v4 form, "
+          "a 400x coarser noise, 22.38 dB, mean x1.92) the bump shows, but pbrt-v3's FBm keeps only the "
+          "octaves coarser than the ray differentials (scaled by max(1/8, 1/sqrt(spp))) and its Bump() "
+          "differences over half the footprint, where LuxCore sums all 8 octaves at a fixed sample "
+          "distance: at bench sizes pbrt's bump is weaker and the surfaces stay brighter. A finer film "
+          "closes most of it (pbrt-v3 itself would, at the source's 800 px).",
+          "the written file (CTM fixed) 24.86 dB aligned, mean x1.64 (floor 34.93); rendered at 2x / 4x the "
+          "film (256x192 / 512x384, 64 spp) and box-averaged to 128x96: 28.10 / 29.20 dB, mean x1.37 / x1.28.",
+          kind="renderer", partial=True,
+          when=all_of(ratio_between(1.1, 1.8), output_has("TransformBegin"), short_above(1.0))),
+    Cause("luxcore twosided", "pbrt-v3", "what is left after the two-sided panel: the baked sky's shape",
+          "the panel's LuxCore twosided material (front glossy2, back matte with a bump) was written with "
+          "its front on both sides (pbrt has no per-side material; the camera sees the matte back); it is "
+          "now two shells of the mesh (exporters/pbrt/writer.py _two_sided). What remains is common to "
+          "the pbrt and Mitsuba 3 writers, which bake the same Preetham sky image (entry above).",
+          "128x96, 64 spp, floor 29.25: the front on both sides 22.85 dB aligned; the two shells 26.76 "
+          "(the Mitsuba 3 row, twosided BSDF and the same baked sky: 26.71); mean x1.008 -> x1.01.",
+          kind="conversion", partial=True,
+          fix="formulas.sky: LuxCore's sky2 (Hosek-Wilkie) for the baked image (see the sky entries).",
+          when=all_of(warned("two shells of its mesh"), warned("Preetham"), short_above(1.0))),
+    Cause("lux1 fullcornell", "pbrt-v3", "light 1000x above white clips all but the glossy objects' colours",
+          "the box is lit by a sun and sky of radiance ~1000 with no exposure: 8-bit PSNR sees only the "
+          "pixels with a channel below 1 (pure-coloured walls, the monkeys' and boxes' colours), where "
+          "the coats' reflections of the sky decide the colour. Measured parts: the green substrate's "
+          "textured Ks is read as the tint of an IOR-1.49 coat (LuxCore's glossy takes it as the coat's "
+          "F0; the reader's warning) and the pbrt render is x0.85 of LuxCore's for the sun alone and the "
+          "sky alone alike (so not the sky's shape), not closed by more bounces.",
+          "64 px, 64 spp, LuxCore (ParseLXS, threads=1) floor 24.20: as written 17.13 dB aligned, x0.859; "
+          "material_18's uber eta 1.49 -> 1000 (reflectance = the Ks image) 17.27, x0.932; the source "
+          "with LightSource \"sun\" alone: 11.20 dB, x0.846 (floor 15.44); \"sky\" alone 17.03, x0.847 "
+          "(floor 23.93); the sky-only pbrt file with maxdepth 6 / 8 / 12: x0.847 / x0.873 / x0.895.",
+          partial=True,
+          fix="importers/luxrender/materials.py _glossy_coat: a textured Ks as the coat's F0 (not a tint of "
+              "IOR 1.49); the x0.85 and the monkeys' colours are not localised further.",
+          when=all_of(warned("read as the tint of the canonical coat's IOR"), short_above(1.0))),
 ]
 
 
