@@ -220,8 +220,11 @@ def _mitsuba_fix_text(text):
     pssmlt, mlt, erpt, sppm, ppm, photonmapper, vpl, ao) -> ``path`` with the same depth
     settings (a consistent estimator of the same image, converging at another rate); a 0.x PLY
     shape's ``srgb`` false (its vertex colours are linear; Mitsuba 3 has no such parameter and
-    reads float colours as they are) dropped."""
+    reads float colours as they are) dropped; a 0.x texture's ``uoffset``/``voffset`` divided by
+    its ``uscale``/``vscale`` (0.6 maps uv' = s uv + o, src/librender/texture.cpp Texture2D::eval;
+    Mitsuba 3.9.1's upgrade computes s (uv + o), measured on a gradient bitmap)."""
     text = text.replace("<lookAt", "<lookat")
+    text = _mitsuba_0x_uv_offsets(text)
     text = _MI_PLY_LINEAR_COLORS.sub("", text)
 
     def sampler(m):
@@ -233,6 +236,34 @@ def _mitsuba_fix_text(text):
         keep = "".join(k.group(0) for k in _MI_DEPTH.finditer(m.group(3) or ""))
         return '<integrator type="path">' + keep + "</integrator>"
     return _MI_INTEGRATOR_0X.sub(integrator, text)
+
+
+_MI_VERSION_0X = re.compile(r'<scene\s[^>]*version="0\.')
+_MI_TEXTURE_UV = re.compile(r'<(float)\s+name="([uv])(offset|scale)"\s+value="([^"]*)"\s*/>')
+
+
+def _mitsuba_0x_uv_offsets(text):
+    """Each texture's offsets over its own scales (the floats of one element: a texture's
+    children up to its next ``<texture`` or ``</texture>``)."""
+    if not _MI_VERSION_0X.search(text) or 'offset"' not in text:
+        return text
+    parts = re.split(r'(<texture\b|</texture>)', text)
+    for i, part in enumerate(parts):
+        found = {(m.group(2), m.group(3)): m.group(4) for m in _MI_TEXTURE_UV.finditer(part)}
+        if not any(k[1] == "offset" for k in found):
+            continue
+
+        def fix(m):
+            axis, what = m.group(2), m.group(3)
+            if what != "offset":
+                return m.group(0)
+            try:
+                o, sc = float(m.group(4)), float(found.get((axis, "scale"), "1"))
+            except ValueError:
+                return m.group(0)
+            return m.group(0) if sc == 0 else f'<float name="{axis}offset" value="{o / sc!r}"/>'
+        parts[i] = _MI_TEXTURE_UV.sub(fix, part)
+    return "".join(parts)
 
 
 def _mitsuba_fixed_copy(path, tmp, resolver):

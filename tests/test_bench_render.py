@@ -167,6 +167,31 @@ def test_mitsuba_0x_linear_ply_colours_flag_dropped():
     assert "srgb" in render._mitsuba_fix_text(text.replace('"false"', '"true"'))  # not the same: kept
 
 
+def test_mitsuba_0x_uv_offset_rendered_as_0x_computes_it(tmp_path):
+    """0.6 maps uv' = s uv + o; Mitsuba 3.9.1's upgrade alone gives s (uv + o) (an emitting
+    gradient rectangle seen by an orthographic camera differs by 0.8 without the fix-up)."""
+    from pbr_bridge.core import png
+    x = np.linspace(0, 255, 16).astype(np.uint8)
+    g = np.stack(np.meshgrid(x, x[::-1]), -1)
+    png.write_png(str(tmp_path / "g.png"), np.concatenate([g, np.zeros_like(g[..., :1])], -1))
+
+    def scene(ver, world, tex):
+        return (f'<scene version="{ver}"><sensor type="orthographic"><transform name="{world}">'
+                '<lookat origin="0,0,5" target="0,0,0" up="0,1,0"/></transform><film type="hdrfilm">'
+                '<integer name="width" value="32"/><integer name="height" value="32"/><rfilter type="box"/>'
+                '</film></sensor><integrator type="path"/><shape type="rectangle"><emitter type="area">'
+                '<texture type="bitmap" name="radiance"><string name="filename" value="g.png"/>'
+                f'<boolean name="raw" value="true"/>{tex}</texture></emitter></shape></scene>')
+    (tmp_path / "v6.xml").write_text(scene("0.6.0", "toWorld",
+        '<float name="uscale" value="2"/><float name="vscale" value="-2"/>'
+        '<float name="uoffset" value="0.25"/><float name="voffset" value="2.25"/>'))
+    (tmp_path / "v3.xml").write_text(scene("3.0.0", "to_world",
+        '<transform name="to_uv"><scale x="2" y="-2"/><translate x="0.25" y="2.25"/></transform>'))
+    a = render.render_file(str(tmp_path / "v6.xml"), "mitsuba", spp=4)
+    b = render.render_file(str(tmp_path / "v3.xml"), "mitsuba", spp=4)
+    assert a.mean() > 0.2 and np.abs(a - b).max() < 1e-5
+
+
 def test_rs_pbrt_gets_spectra_as_relative_spd_files(tmp_path):
     """rs_pbrt ignores inline spectra and reads .spd only by a name relative to its working folder:
     the harness writes them there (mitsuba-cbox -> pbrt-v3 had 5-8% of the light; now within 20%)."""
