@@ -1028,7 +1028,11 @@ CAUSES: list = [
           "64 px, 64 spp, LuxCore (ParseLXS, threads=1) floor 24.20: as written 17.13 dB aligned, x0.859; "
           "material_18's uber eta 1.49 -> 1000 (reflectance = the Ks image) 17.27, x0.932; the source "
           "with LightSource \"sun\" alone: 11.20 dB, x0.846 (floor 15.44); \"sky\" alone 17.03, x0.847 "
-          "(floor 23.93); the sky-only pbrt file with maxdepth 6 / 8 / 12: x0.847 / x0.873 / x0.895.",
+          "(floor 23.93); the sky-only pbrt file with maxdepth 6 / 8 / 12: x0.847 / x0.873 / x0.895. On a "
+          "matte plane under the same sunsky (an .lxs of a plane, 16 px, 64 spp, converted by the readers "
+          "and the pbrt writer): sun x0.993, sky x0.896 (RGB x0.914 / 0.930 / 0.871), sunsky x0.969: the "
+          "baked sky's scale (formulas.sky.LUXCORE_SKY2_TO_PREETHAM interpolated at T 2, zenith 12.3 deg) "
+          "is ~10% under the reference's sky2 here; the rest of the x0.85 is inside the box.",
           partial=True,
           fix="importers/luxrender/materials.py _glossy_coat: a textured Ks as the coat's F0 (not a tint of "
               "IOR 1.49); the x0.85 and the monkeys' colours are not localised further.",
