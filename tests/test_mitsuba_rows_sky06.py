@@ -69,3 +69,21 @@ def test_06_twosided_renders_as_bright_as_luxcore(tmp_path):
     ref = render.render_file(src, "luxcore", width=32, spp=16, seed=0, threads=1)
     ratio = float((mine @ LUM).mean() / (ref @ LUM).mean())
     assert 0.9 < ratio < 1.1, ratio
+
+
+def test_06_luxrender_sunsky_is_envmap_and_directional_sun(tmp_path):
+    """LuxRender sunsky (lux1 fullcornell) to 0.6: the sky as the baked envmap and the sun as a
+    directional light of LuxCore's measured sun (0.6 takes one environment emitter), no sunsky."""
+    import re
+    from pbr_bridge.importers.luxrender import reader as lxs_reader
+    scene = lxs_reader.read(scene_path("lux1-mandatory", "luxrender-1.x", "fullcornell-path.lxs"), Report(), {})
+    assert scene.world.kind == "sun_sky"
+    w = Report()
+    writer.write(scene, str(tmp_path / "s.xml"), w, {"target": "mitsuba-0.6", "envmap_resolution": 16})
+    text = (tmp_path / "s.xml").read_text()
+    assert 'type="sunsky"' not in text and 'type="sun"' not in text
+    assert text.count('type="envmap"') == 1 and text.count('type="directional"') == 1
+    d = re.search(r'<emitter type="directional">\s*<vector name="direction" x="([^"]+)" y="([^"]+)" z="([^"]+)"',
+                  text)
+    assert d and float(d.group(2)) < -0.9        # the sun is high: light travels down Mitsuba's -y
+    assert any("Mitsuba 0.6 directional light" in x.message for x in w.warnings)
