@@ -462,8 +462,8 @@ CAUSES: list = [
           "gaussian stddev 0.3 18.14, tent 18.33, as written 18.49); path depth 5 instead of 7 "
           "(LuxCore's diffuse cap 4): 18.94.",
           fix="exporters/mitsuba/textures.py image: a texture with canonical `channel` written as a "
-              "single-channel copy of the image (needs a PNG reader in core).",
-          partial=True, when=output_has('id="imagemap_alpha"')),
+              "single-channel copy of the image (core/png.py, Assets.channel_image: done in session 4).",
+          partial=True, when=all_of(output_has('id="imagemap_alpha"'), output_lacks("_alpha.png"))),
     Cause("luxcore bump-proc", "mitsuba-*", "baked bump weaker than LuxCore's (fine fbm octaves)",
           "the fbm bump baked at 512 px (exporters/bake.py) darkens the surfaces less than LuxCore's "
           "own fbm bump: the texels lose the octaves finer than 1/512 of the uv square, which carry "
