@@ -545,3 +545,33 @@ def schlick_coat_from_f0(ks):
     spread = float(s - rgb.min())
     tint = None if spread <= 1e-12 or s <= 0.0 else tuple(float(x) for x in rgb / s)
     return ior, tint, spread
+
+
+# --- pbrt-v3 plastic / uber as a mix of two Lux lobes (added by the lux-rows helper) ---------
+
+def pbrt3_additive_as_mix(kd, ks, eta=1.5, swapped: bool = True):
+    """pbrt-v3 ``plastic`` (and ``uber``) ``f = Kd/pi + Ks F(wi.wh) D G/(4 cos_o cos_i)`` -- a
+    Lambert lobe and a Trowbridge-Reitz dielectric lobe ADDED, no coating -- as a Lux ``mix``
+    ``(1 - a) matte(kd') + a metal2(n, k = 0)``: returns ``(a, kd', n, exact)``.
+
+    Facts: pbrt-v3 plastic.cpp builds its Fresnel as ``FresnelDielectric(1.5, 1)`` (etaI 1.5,
+    etaT 1: pbrt-v3 issue #210, left unfixed by its author to keep old renders), and
+    ``MicrofacetReflection::f`` evaluates it at ``Dot(wi, Faceforward(wh, n))``, positive when
+    both directions are on the shading normal's side, so ``FrDielectric`` sees a ray leaving a
+    1.5 medium: relative index 1/1.5, total reflection (F = 1) past a half-angle of 41.8 deg.
+    ``uber`` uses ``FresnelDielectric(1, eta)`` (``swapped`` False): relative index eta.
+    A conductor Fresnel with k = 0 (LuxCore metal2 ``n``/``k``, :func:`conductor_reflectance`)
+    is exactly the dielectric Fresnel of relative index n, total reflection included (a = 0
+    past the critical angle: Rs = Rp = 1).  So with a grey Ks = a, ``a metal2(n, 0)`` is the
+    specular lobe (same GGX alpha) and ``(1 - a) matte(Kd / (1 - a))`` the Lambert lobe.
+    Domain: kd, ks in [0, 1] per channel, eta > 0.  Exact (``exact`` True) when Ks is grey
+    and max(Kd) + Ks <= 1; otherwise a = max(Ks) (a coloured Ks's tint is lost) and kd' is
+    clamped to 1 (LuxCore clamps matte kd).  Seen from the back of its normals pbrt-v3's plastic
+    uses the unswapped index: this form takes the front (closed meshes with outward normals)."""
+    kd3 = np.clip(np.resize(np.asarray(kd, dtype=np.float64), 3), 0.0, 1.0)
+    ks3 = np.clip(np.resize(np.asarray(ks, dtype=np.float64), 3), 0.0, 1.0)
+    a = float(ks3.max())
+    exact = float(ks3.max() - ks3.min()) <= 1e-12 and float(kd3.max()) + a <= 1.0 + 1e-12
+    kd2 = np.minimum(kd3 / (1.0 - a), 1.0) if a < 1.0 else np.zeros(3)
+    n = 1.0 / float(eta) if swapped else float(eta)
+    return a, tuple(float(x) for x in kd2), n, exact

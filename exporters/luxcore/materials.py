@@ -69,6 +69,10 @@ def write_material(sink: Sink, scene, mat, out_name: str, report, emission=None,
     if grey is not None and not wrappers and emission is None and not any(media) and lux_type(mat) == "metal2":
         _scaled_conductor(sink, scene, mat, grey, out_name, report)
         return
+    additive = pbrt3_additive(mat)
+    if additive is not None and not wrappers and emission is None and not any(media):
+        _pbrt3_additive_mix(sink, scene, mat, additive, out_name, report, "LuxCore")
+        return
     if mat.kind == "passthrough":
         if src is None:
             report.warn("unsupported-feature", f"material {mat.name!r} (pass-through from "
@@ -145,6 +149,71 @@ def _scaled_conductor(sink, scene, mat, s, out_name, report):
     sink.set(prefix + "material1", '"' + metal + '"')
     sink.set(prefix + "material2", '"' + black + '"')
     sink.set(prefix + "amount", fmt_float(1.0 - s))
+
+
+def pbrt3_additive(mat):
+    """(amount, kd', n, exact) of formulas.fresnel.pbrt3_additive_as_mix for a coated_diffuse
+    read from a pbrt-v3 ``plastic`` or ``uber`` (the record says which) with constant Kd, Ks and
+    roughness; else None (a textured parameter keeps the glossy2 coating)."""
+    src = mat.source
+    if mat.kind != "coated_diffuse" or src is None or src.format != "pbrt-v3" or src.type not in ("plastic", "uber"):
+        return None
+    p = mat.params
+    vals = [p.get("reflectance", MATERIAL_PARAMS["coated_diffuse"]["reflectance"]),
+            p.get("specular_reflectance", 1.0), p.get("int_ior", 1.5), p.get("alpha_u", 0.0), p.get("alpha_v", 0.0)]
+    if any(isinstance(v, TextureRef) for v in vals):
+        return None
+    from ...core.formulas import fresnel as fresnel_f
+    from ...core.formulas import spectra
+    from ...core.scene import Spectrum
+    kd, ks = (spectra.to_rgb(v) if isinstance(v, Spectrum) else v for v in vals[:2])
+    return fresnel_f.pbrt3_additive_as_mix(kd, ks, float(vals[2]), swapped=src.type == "plastic")
+
+
+def additive_lobes(mat, additive, spectral_eta: bool):
+    """The two canonical lobes of :func:`pbrt3_additive`: (Lambert diffuse, k = 0 conductor).
+    ``spectral_eta``: n and k as flat Spectra (written exactly as a luxpop .nk file by the
+    LuxRender writer, whose fresnelcolor cannot say n < 1)."""
+    _, kd2, n, _ = additive
+    p = mat.params
+    eta, k = (n, n, n), (0.0, 0.0, 0.0)
+    if spectral_eta:
+        import numpy as np
+        from ...core.scene import Spectrum
+        wl = np.array([300.0, 900.0])
+        eta, k = Spectrum(wl, np.array([n, n])), Spectrum(wl, np.zeros(2))
+    lambert = Material(mat.name + "_lambert", "diffuse", {"reflectance": kd2})
+    spec = Material(mat.name + "_specular", "conductor",
+                    {"eta": eta, "k": k, "alpha_u": p.get("alpha_u", 0.0), "alpha_v": p.get("alpha_v", p.get("alpha_u", 0.0)),
+                     "distribution": p.get("distribution", "ggx")})
+    return lambert, spec
+
+
+def _pbrt3_additive_mix(sink, scene, mat, additive, out_name, report, target):
+    """pbrt-v3 plastic / uber (Lambert + dielectric microfacet lobe, added) as LuxCore ``mix``
+    ``(1 - a) matte(kd') + a metal2(n, k 0)`` (formulas.fresnel.pbrt3_additive_as_mix).  As
+    glossy2 (a coating: the Ashikhmin-Shirley diffuse darkens grazing views, and no total
+    reflection) killeroo-simple's kangaroos rendered 0.55-0.9x blockwise (LuxCore 512 spp
+    against rs_pbrt 1024 spp, 128 px: 31.82 dB; as this mix 36.83, every block x0.98-1.02);
+    rs_pbrt's ``uber`` (the unswapped Fresnel) is 0.65-0.95x of its plastic there."""
+    a, _, n, exact = additive
+    lambert, spec = additive_lobes(mat, additive, False)
+    names = sink.name("material", out_name + "_lambert"), sink.name("material", out_name + "_specular")
+    write_material(sink, scene, lambert, names[0], report)
+    write_material(sink, scene, spec, names[1], report)
+    prefix = f"scene.materials.{out_name}."
+    sink.set(prefix + "type", '"mix"')
+    sink.set(prefix + "material1", '"' + names[0] + '"')
+    sink.set(prefix + "material2", '"' + names[1] + '"')
+    sink.set(prefix + "amount", fmt_float(a))
+    warn_additive(report, mat, n, exact, target)
+
+
+def warn_additive(report, mat, n, exact, target):
+    why = ": pbrt-v3 plastic's swapped Fresnel, as seen from its normals' side" if mat.source.type == "plastic" else ""
+    report.warn("approximated-material",
+                f"pbrt-v3 {mat.source.type} {mat.name!r} written as {target} mix of matte and metal2 "
+                f"(n {n:.4g}, k 0{why})" + ("" if exact else "; Ks not grey or Kd + Ks > 1: its tint dropped, Kd clamped"))
 
 
 def _canonical(sink, scene, mat, prefix, out_name, report):
