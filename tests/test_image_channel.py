@@ -2,9 +2,12 @@
 values LuxCore reads for that channel (formulas.textures.select_image_channel), checked against
 LuxCore itself: a matte whose kd is the channel, under a constant white light, renders kd."""
 import os
+import sys
 
 import numpy as np
 import pytest
+
+from conftest import ROOT
 
 from pbr_bridge.core import png
 from pbr_bridge.core.assets import Assets
@@ -39,7 +42,8 @@ def _rgba(tmp_path):
 
 @pytest.mark.parametrize("channel", ["alpha", "green", "mean", "colored_mean"])
 def test_channel_values_are_what_luxcore_reads(tmp_path, channel):
-    from bench.render import render_file
+    sys.path.insert(0, os.path.join(ROOT, "bench"))
+    from render import render_file     # as tests/test_bench_render.py imports it
     p, img = _rgba(tmp_path)
     (tmp_path / "q.ply").write_text(QUAD)
     (tmp_path / "s.scn").write_text(
