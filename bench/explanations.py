@@ -1037,6 +1037,67 @@ CAUSES: list = [
           fix="importers/luxrender/materials.py _glossy_coat: a textured Ks as the coat's F0 (not a tint of "
               "IOR 1.49); the x0.85 and the monkeys' colours are not localised further.",
           when=all_of(warned("read as the tint of the canonical coat's IOR"), short_above(1.0))),
+    # lux-rows helper (session 4): bench/render.py render_file, LuxCore threads=1, the written file
+    # at two seeds; "noise alone predicts": 8-bit MSE of LuxCore's seed pair / 2 + the source's pair / 2
+    Cause(("mitsuba-cbox (mitsuba 0.5)", "veach-bidir (mitsuba3)", "killeroo-simple (pbrt-v3)"), "luxcore",
+          "LuxCore's own noise is above the source's noise floor (measured at the bench's size)",
+          "the converted render has the source's brightness and converges to it: its error at 64 spp is "
+          "LuxCore's sampling noise (PATHCPU, one pixel per sample) against Mitsuba's filter-averaged, "
+          "and for the 0.5 cbox low-discrepancy (ldsampler), floor. The spectra reduced to RGB cost "
+          "nothing measurable (per channel x1.002/1.002/1.001).",
+          "bench size and spp, threads=1: mitsuba-cbox (mitsuba 0.5) 128 px, 64 spp: 36.22 / 35.98 dB "
+          "aligned from the source at seeds 2 / 3, noise alone predicts 36.25; LuxCore's seed floor 34.25 "
+          "(Mitsuba 40.08); mean x1.002; LuxCore at 512 spp: 41.75 dB from the 64-spp source, above its "
+          "floor. veach-bidir 128 px, 64 spp: 16.67 / 16.64, predicted 16.89, LuxCore floor 15.98 "
+          "(Mitsuba 18.03); at 512 spp 19.23 from the source (above the floor), and x1.002 of a Mitsuba "
+          "1024-spp render, where the bench's 64-spp reference is x1.023 (its seed). killeroo-simple "
+          "128 px (after the plastic fix below): 28.68 / 28.66 against rs_pbrt, predicted 28.76, LuxCore "
+          "floor 26.42 (rs_pbrt 34.17 with the harness's rs_pbrt spp fix of 07:46), mean x1.003.",
+          kind="renderer", when=all_of(ratio_between(0.95, 1.04), short_above(1.0))),
+    Cause(("matpreview (mitsuba 0.5)", "killeroo-simple (pbrt-v3)"), "luxrender",
+          "LuxCore's own noise (ParseLXS renders with LuxCore)",
+          "the .lxs render has the source's brightness; at equal spp LuxCore's seed-to-seed noise is "
+          "above the source renderer's, and the pair's error is what the two noises give.",
+          "bench size, 64 spp, threads=1, the .lxs at seeds 2 / 3: matpreview (mitsuba 0.5) 128x96: "
+          "22.78 / 22.92 dB aligned, noise alone predicts 22.99, LuxCore floor 21.48 (Mitsuba 25.34), "
+          "mean x0.994; killeroo-simple 128 px (after the plastic fix below) 28.78 / 28.82 against the "
+          "noise prediction 28.95, LuxCore floor 26.64 (rs_pbrt 34.17), mean x0.999.",
+          kind="renderer", when=all_of(ratio_between(0.96, 1.04), short_above(1.0))),
+    Cause("killeroo-simple (pbrt-v3)", "lux*", "pbrt-v3 plastic written as a glossy coating",
+          "pbrt-v3's plastic adds a Lambert lobe and a microfacet lobe whose Fresnel is "
+          "FresnelDielectric(1.5, 1) (pbrt-v3 issue #210, kept): it totally reflects past a 41.8 deg "
+          "half-angle. LuxCore glossy2 / LuxRender glossy is a coating without that: the kangaroos' "
+          "lit sides and their glossy light on the floor rendered darker.",
+          "128 px, LuxCore 512 spp against rs_pbrt 1024 spp: as glossy2 31.82 dB, kangaroo blocks "
+          "x0.55-0.93; rs_pbrt's uber (the same lobes, the unswapped Fresnel) is x0.65-0.95 of its "
+          "plastic there, and the .lxs is 38.46 dB from that uber render; written as mix of matte "
+          "Kd/(1-Ks) and metal2 n 1/1.5 k 0 (amount Ks): 36.83, every block x0.98-1.02. Bench (against "
+          "the same reference): luxrender 27.78 -> 28.78, luxcore 27.71 -> 28.68 dB aligned.",
+          fix="exporters/luxcore/materials.py _pbrt3_additive_mix and exporters/luxrender/materials.py "
+              "(formulas.fresnel.pbrt3_additive_as_mix) (done).",
+          when=all_of(output_matches(r'(glossy2|"glossy")', "a glossy coating"), short_above(1.0))),
+    Cause("luxcore cornell", "luxrender", "LuxCore's diffuse-bounce cap written as LuxRender's total depth",
+          "LuxRender 1.x has one path depth, and ParseLXS passes it to LuxCore's path.maxdepth, which sets "
+          "the total and every per-kind cap: maxdepth 5 (the source's total) added a fifth diffuse bounce "
+          "that the source's default diffuse cap 4 does not render.",
+          "128 px, 64 spp, threads=1: the .lxs as parsed x1.040 (R/G/B x1.068/1.033/1.004), 28.06 dB "
+          "(floor 30.10); with path.pathdepth.total 5, diffuse 4, glossy 4 set on the parsed config "
+          "x0.999, 29.86; now written as maxdepth 4 (formulas.pathdepth.luxcore_binding_depth, exact: "
+          "all matte): the bench 28.07 -> 29.86.",
+          fix="exporters/luxrender/writer.py _luxcore_binding_depth (done).",
+          when=all_of(output_has('"integer maxdepth" [5]'), ratio_between(1.02, 1.08))),
+    Cause("veach-mis (mitsuba3)", "luxcore", "LuxCore's noise: tessellated sphere lights and an unsplatted filter",
+          "most of the gap is LuxCore's noise (its seed floor is 10.6 dB under Mitsuba's). Two features "
+          "make it: LuxCore has no analytic sphere, so the three small sphere lights are triangle meshes "
+          "sampled by area (Mitsuba samples a sphere by its solid angle), and LuxCore samples its pixel "
+          "filter (one pixel per sample: its floor does not rise with the filter's width) where Mitsuba "
+          "splats each sample over the tent's pixels. The GGX-for-Beckmann lobe (entry above) is the "
+          "systematic rest.",
+          "128x72, 64 spp, seeds 0 / 1 (Mitsuba) and 2 / 3 (LuxCore threads=1): Mitsuba's floor 33.81 as "
+          "the source, 30.27 with a box filter, 28.67 with the spheres as the LuxCore writer's PLYs, 25.00 "
+          "with both; LuxCore's floor 23.25 (box 0.5 px 23.70, gaussian 2 px 22.37, lightstrategy UNIFORM "
+          "22.78). The row: 24.02 / 23.97 dB aligned against a noise-only prediction of 25.89.",
+          kind="renderer", partial=True, when=short_above(1.0)),
 ]
 
 
@@ -1177,6 +1238,10 @@ RULED_OUT: list = [
              "like mat_metal; the PLY tops have +Z normals and counter-clockwise faces seen from above. "
              "The cause was metal2's Fresnel (Cause 'metal2 n/k ...'): with n 2.6, k 0 in both files, where "
              "LuxCore's Fresnel is exact, every block matches (0.0276/0.0478 against 0.0258/0.0481)"),
+    # lux-rows helper (session 4)
+    RuledOut("mitsuba-cbox (mitsuba 0.5)", "luxcore",
+             "the reflectance and emission spectra reduced to RGB: the LuxCore render is x1.002/1.002/1.001 "
+             "of the source per channel (128 px, 64 spp, threads=1) and 41.75 dB from it at 512 spp"),
 ]
 
 
