@@ -91,3 +91,16 @@ def test_glossy_reflection_matches_rs_pbrt(tmp_path):
     for target, renderer in (("luxcore", "luxcore"), ("luxrender", "lxs")):
         img = render_file(str(outs[target]), renderer, **kw)[13:32].mean()     # LuxCore: one row lower
         assert 0.93 < img / ref < 1.07, (target, img / ref)
+
+
+def test_uber_of_index_1_is_its_matte(tmp_path):
+    """caustic-glass's uber (index 1: F = 0, no specular lobe) is the Lambert lobe alone."""
+    src = tmp_path / "u.pbrt"
+    src.write_text(SCENE.replace('"MAT" "rgb Kd" [0.2 0.2 0.2]', '"uber" "float index" [1] "rgb Kd" [0.64 0.64 0.64]'))
+    scene = pipeline.read_file(str(src), Report())
+    pipeline.write_scene(scene, str(tmp_path / "lc" / "u.cfg"), "luxcore", Report())
+    pipeline.write_scene(scene, str(tmp_path / "lr" / "u.lxs"), "luxrender", Report())
+    scn = (tmp_path / "lc" / "u.scn").read_text()
+    assert re.search(r'materials\.uber\.type = "matte"', scn) and "0.64 0.64 0.64" in scn and "metal2" not in scn
+    assert re.search(r'MakeNamedMaterial "uber" "string type" \["matte"\] "color Kd" \[0.64 0.64 0.64\]',
+                     (tmp_path / "lr" / "u.lxs").read_text())

@@ -167,7 +167,10 @@ def pbrt3_additive(mat):
     from ...core.formulas import spectra
     from ...core.scene import Spectrum
     kd, ks = (spectra.to_rgb(v) if isinstance(v, Spectrum) else v for v in vals[:2])
-    return fresnel_f.pbrt3_additive_as_mix(kd, ks, float(vals[2]), swapped=src.type == "plastic")
+    a, kd2, n, exact = fresnel_f.pbrt3_additive_as_mix(kd, ks, float(vals[2]), swapped=src.type == "plastic")
+    if abs(n - 1.0) < 1e-12:        # index 1 (caustic-glass's uber): no specular lobe at all, F = 0
+        a, kd2 = 0.0, fresnel_f.pbrt3_additive_as_mix(kd, 0.0)[1]
+    return a, kd2, n, exact
 
 
 def additive_lobes(mat, additive, spectral_eta: bool):
@@ -198,6 +201,10 @@ def _pbrt3_additive_mix(sink, scene, mat, additive, out_name, report, target):
     rs_pbrt's ``uber`` (the unswapped Fresnel) is 0.65-0.95x of its plastic there."""
     a, _, n, exact = additive
     lambert, spec = additive_lobes(mat, additive, False)
+    warn_additive(report, mat, n, exact, target)
+    if a == 0.0:
+        write_material(sink, scene, lambert, out_name, report)
+        return
     names = sink.name("material", out_name + "_lambert"), sink.name("material", out_name + "_specular")
     write_material(sink, scene, lambert, names[0], report)
     write_material(sink, scene, spec, names[1], report)
@@ -206,11 +213,12 @@ def _pbrt3_additive_mix(sink, scene, mat, additive, out_name, report, target):
     sink.set(prefix + "material1", '"' + names[0] + '"')
     sink.set(prefix + "material2", '"' + names[1] + '"')
     sink.set(prefix + "amount", fmt_float(a))
-    warn_additive(report, mat, n, exact, target)
 
 
 def warn_additive(report, mat, n, exact, target):
     why = ": pbrt-v3 plastic's swapped Fresnel, as seen from its normals' side" if mat.source.type == "plastic" else ""
+    if n == 1.0:
+        return          # index 1: no specular lobe (F = 0), the matte alone is exact
     report.warn("approximated-material",
                 f"pbrt-v3 {mat.source.type} {mat.name!r} written as {target} mix of matte and metal2 "
                 f"(n {n:.4g}, k 0{why})" + ("" if exact else "; Ks not grey or Kd + Ks > 1: its tint dropped, Kd clamped"))

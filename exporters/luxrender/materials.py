@@ -69,13 +69,16 @@ def write_material(out: Out, scene, mat, name: str, report) -> None:
         # pbrt-v3 plastic / uber: Lambert + dielectric lobe added (exporters/luxcore/materials.py
         # _pbrt3_additive_mix); n < 1 has no fresnelcolor, so the metal2 lobe takes a luxpop .nk
         a, _, n, exact = additive
+        warn_additive(report, mat, n, exact, "LuxRender")
+        if a == 0.0:
+            write_material(out, scene, additive_lobes(mat, additive, True)[0], name, report)
+            return
         names = (name + "_lambert", name + "_specular")
         for part, pname in zip(additive_lobes(mat, additive, True), names):
             write_material(out, scene, part, pname, report)
         out.add(f'MakeNamedMaterial "{name}" ' + " ".join([
             string("type", "mix"), string("namedmaterial1", names[0]), string("namedmaterial2", names[1]),
             param("float", "amount", nums(a))]))
-        warn_additive(report, mat, n, exact, "LuxRender")
         return
     if is_read_shinymetal(scene, mat):
         # the mix of two conductors the reader made of a shinymetal: the statement itself
