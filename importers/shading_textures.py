@@ -342,10 +342,12 @@ class TextureNodes:
             sep = self.node("ShaderNodeSeparateColor", x + X0 // 2, y)
             self.link(colour, sep.inputs[0])
             return sep.outputs[("red", "green", "blue").index(ch)]
-        if ch == "mean":
+        if ch in ("mean", "colored_mean"):
+            # formulas.textures.select_image_channel: the mean or the luminance (LuxCore
+            # Spectrum::Y) of the decoded colour
             avg = self.node("ShaderNodeVectorMath", x + X0 // 2, y, operation="DOT_PRODUCT")
             self.link(colour, avg.inputs[0])
-            avg.inputs[1].default_value = (1.0 / 3.0,) * 3
+            avg.inputs[1].default_value = (1.0 / 3.0,) * 3 if ch == "mean" else (0.212671, 0.715160, 0.072169)
             return avg.outputs["Value"]
         self.report.warn("approximated-texture", f"texture {tex.name!r}: image channel {ch!r} shown as its colour")
         return colour

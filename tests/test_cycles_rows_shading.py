@@ -189,3 +189,50 @@ def test_grey_coat_keeps_the_principled_coat(blender, tmp_path):
     _build(blender, _luxcore_scene(tmp_path, ks="0.5 0.5 0.5"))
     assert _nodes(blender, "green", "ShaderNodeBsdfPrincipled")
     assert not _nodes(blender, "green", "ShaderNodeBsdfMetallic")
+
+
+QUAD = """ply
+format ascii 1.0
+element vertex 4
+property float x
+property float y
+property float z
+element face 2
+property list uchar int vertex_indices
+end_header
+-5 0 -5
+5 0 -5
+5 0 5
+-5 0 5
+3 0 1 2
+3 0 2 3
+"""
+
+
+@pytest.mark.parametrize("channel", ["alpha", "green", "colored_mean"])
+def test_image_channel_renders_what_luxcore_reads(blender, tmp_path, channel):
+    """A LuxCore matte whose kd is one channel of an RGBA PNG (255, 64, 128, 128), gamma 2.2, under
+    a constant white light renders kd in Cycles: the value LuxCore reads (formulas.textures.
+    select_image_channel, measured with pyluxcore; alpha raw, colour decoded as v^2.2).  Before:
+    alpha gave the colour's luminance, and green (64/255) decoded by sRGB was 0.051, not 0.048."""
+    from pbr_bridge.core import png
+    from pbr_bridge.core.formulas import textures as texf
+    img = np.zeros((8, 8, 4), np.uint8)
+    img[..., :3] = [255, 64, 128]
+    img[..., 3] = 128
+    png.write_png(str(tmp_path / "a.png"), img)
+    (tmp_path / "q.ply").write_text(QUAD)
+    (tmp_path / "s.scn").write_text(
+        "scene.camera.lookat = 0 -3 0 0 0 0\nscene.camera.up = 0 0 1\n"
+        f"scene.textures.t.type = imagemap\nscene.textures.t.file = a.png\n"
+        f"scene.textures.t.channel = {channel}\nscene.textures.t.gamma = 2.2\n"
+        "scene.materials.m.type = matte\nscene.materials.m.kd = t\n"
+        "scene.objects.q.ply = q.ply\nscene.objects.q.material = m\n"
+        "scene.lights.c.type = constantinfinite\nscene.lights.c.color = 1 1 1\n")
+    (tmp_path / "s.cfg").write_text("film.width = 16\nfilm.height = 16\nscene.file = s.scn\npath.maxdepth = 2\n")
+    _build(blender, tmp_path / "s.cfg")
+    blend = tmp_path / "s.blend"
+    blender.ops.wm.save_as_mainfile(filepath=str(blend))
+    im = render.render_file(str(blend), "cycles", 16, 16, 16, seed=0)
+    want = texf.select_image_channel(img / 255.0, channel, 2.2)[0, 0]
+    assert im[4:12, 4:12].mean() == pytest.approx(want, rel=0.03, abs=2e-3)
