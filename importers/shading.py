@@ -8,8 +8,13 @@ Kind -> nodes (Blender 5.0):
   diffuse -> Diffuse BSDF; dielectric / rough_dielectric -> Glass BSDF
   (IOR = int_ior / ext_ior, roughness = sqrt(alpha)); thin_dielectric -> Mix of
   Transparent and sharp Glossy by Fresnel; conductor -> Metallic BSDF with the
-  physical-conductor Fresnel (per-channel eta, k); coated_diffuse /
-  coated_conductor -> Principled BSDF with a coat; diffuse_transmission ->
+  physical-conductor Fresnel (per-channel eta, k), a grey specular_reflectance as
+  a Mix with a black Diffuse (exact), a perfect reflector (preset none) as a
+  Glossy BSDF of colour specular_reflectance (exact); coated_diffuse /
+  coated_conductor -> Principled BSDF with a coat (a coated_diffuse with a
+  coloured coat tint: Schlick coat = Metallic F82, white edge tint, + Diffuse of
+  the base x (1 - F0)); one-sided emitters sample their emitting side only;
+  diffuse_transmission ->
   Diffuse + Translucent (Add Shader: R/pi + T/pi, exact); mix -> Mix Shader;
   mask -> Mix(Transparent, child) by opacity; bump -> Bump node on the child's
   normals; normal_map -> Normal Map node; two_sided -> Mix by Backfacing;
