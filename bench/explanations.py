@@ -991,7 +991,9 @@ CAUSES: list = [
           "128x72, 64 spp: Mitsuba 3 rendering the source with the BSDF as written (GGX, alpha x0.8326, "
           "eta 3.085/2.232/2.000, k 0, no factor) is 27.84 dB from the source (x0.998; its floor 33.63); "
           "the pbrt-v3 render is 30.28 / 30.73 dB (seeds 0 / 2) from that Mitsuba render and 25.81 / 26.01 "
-          "from the source (x0.987-0.991); rs_pbrt seeds 0/1/2 against each other 34.99 / 34.86 / 36.99.",
+          "from the source (x0.987-0.991); rs_pbrt seeds 0/1/2 against each other 34.99 / 34.86 / 36.99. "
+          "Both at 256 spp: pbrt-v3 32.20 dB from the Mitsuba render of the same BSDF, the error only on "
+          "the plates and the light spheres (8x8 blocks x0.87-1.06, the rest x0.97-1.02).",
           partial=True,
           fix="exporters/pbrt/materials.py _roughness: only a better GGX alpha for Beckmann is left (the "
               "lobe shapes differ; formulas.roughness.beckmann_to_ggx_alpha quantile) -- not a pbrt feature",
