@@ -96,3 +96,22 @@ def test_cornell_brightness_matches_luxcore(tmp_path):
     img = render.render_file(str(out), "rs_pbrt", 32, 32, 64)
     ratio = float(img.mean() / ref.mean())
     assert 0.975 < ratio < 1.025, ratio
+
+
+def test_only_the_materials_in_use_set_the_binding_kind(tmp_path):
+    """An unused glass (specular, LuxCore cap 6) does not lift an all-matte scene to the total."""
+    def scene(glass_used):
+        s = cs.Scene(source_format="luxcore")
+        s.camera = cs.Camera()
+        s.render = cs.RenderSettings(width=8, height=8, integrator="path", max_depth=6)
+        s.materials["m"] = cs.Material("m", "diffuse")
+        s.materials["g"] = cs.Material("g", "dielectric")
+        s.meshes["q"] = cs.Mesh(name="q", positions=np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0]], float),
+                                indices=np.array([0, 1, 2]))
+        s.objects.append(cs.Object("a", np.eye(4), cs.Shape("mesh", mesh="q"), material="m"))
+        if glass_used:
+            s.objects.append(cs.Object("b", np.eye(4), cs.Shape("mesh", mesh="q"), material="g"))
+        return s
+    for used, want in ((False, 3), (True, 5)):        # defaults: total 6, diffuse 4, specular 6
+        files = pipeline.write_scene(scene(used), str(tmp_path / f"{used}" / "x.pbrt"), "pbrt-v3", Report())
+        assert _maxdepth(open(files[0]).read()) == want, used

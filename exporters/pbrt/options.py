@@ -84,6 +84,24 @@ def luxcore_cfg_depths(scene) -> "dict | None":
     return found
 
 
+def _used_materials(scene) -> list:
+    """The materials the scene's objects (and instance groups' members) scatter with, wrappers'
+    and mixes' children included; every material when no object names one."""
+    mats = scene.materials
+    objs = list(scene.objects) + [o for g in scene.instance_groups.values() for o in g.objects]
+    todo = [o.material for o in objs if o.material in mats]
+    if not todo:
+        return list(mats.values())
+    seen = {}
+    while todo:
+        n = todo.pop()
+        if n in seen or n not in mats:
+            continue
+        seen[n] = mats[n]
+        todo.extend(mats[n].children)
+    return list(seen.values())
+
+
 class OptionsMixin:
     def _luxcore_depth(self, r):
         """Canonical max_depth to write: LuxCore's per-kind caps fold into pbrt's single depth.
@@ -100,7 +118,7 @@ class OptionsMixin:
         if cfg is None:
             return r.max_depth
         _, caps = pathdepth.luxcore_depth_caps(cfg)
-        mats = self.scene.materials.values()
+        mats = _used_materials(self.scene)
         if any(m.kind == "passthrough" for m in mats):
             return r.max_depth          # a material of unknown scattering: keep the total
         kinds = {pathdepth.scattering_kind(m.kind, m.params) for m in mats} - {None}
