@@ -60,3 +60,17 @@ def test_gaussian_alpha_read_and_written(tmp_path):
     luxcore_writer.write(s, str(tmp_path / "o.cfg"), Report(), {})
     cfg = (tmp_path / "o.cfg").read_text()
     assert cfg.count("film.filter.gaussian.alpha") == 1 and "film.filter.gaussian.alpha = 3.5" in cfg
+
+
+def test_path_maxdepth_alone_caps_every_kind_so_no_cap_warning():
+    """bump-proc sets only path.maxdepth 5, which LuxCore applies to every kind (measured,
+    formulas.pathdepth.luxcore_depth_caps); cornell sets path.pathdepth.total: diffuse/glossy
+    keep their default 4 below it."""
+    from pbr_bridge.core.report import Report
+    from pbr_bridge.importers.luxcore import reader as lreader
+    def caps_warned(*parts):
+        r = Report()
+        lreader.read(scene_path("luxcore", "scenes", *parts), r, {})
+        return [w.message for w in r.warnings if "LuxCore caps" in w.message]
+    assert caps_warned("bump", "bump-proc.cfg") == []
+    assert any("diffuse bounces at 4" in m for m in caps_warned("cornell", "cornell.cfg"))

@@ -144,20 +144,20 @@ def _filter(r, cfg, report):
 
 def _depth_caps(r, cfg, report):
     """LuxCore also caps each kind of bounce (``path.pathdepth.diffuse/glossy/specular``,
-    defaults 4/4/6); the canonical depth is the total only, which other targets apply to every
-    kind: warn where a cap is below the total."""
+    defaults 4/4/6; ``path.maxdepth`` alone sets every kind, formulas.pathdepth.luxcore_depth_caps);
+    the canonical depth is the total only, which other targets apply to every kind unless
+    their writer folds the caps in: warn where a cap is below the total."""
     if r.max_depth is None or r.integrator != "path":     # the caps are the path engines' keys
         return
-    total = pathdepth.max_depth_to_lux_depth(r.max_depth)
-    caps = {}
-    for kind, default in LUXCORE_DEPTH_CAPS.items():
-        p = cfg.get(f"path.pathdepth.{kind}")
-        caps[kind] = int(common.number(p)) if p else default
+    keys = ["path.maxdepth"] + [f"path.pathdepth.{k}" for k in ("total", *LUXCORE_DEPTH_CAPS)]
+    depths = {k: int(common.number(cfg[k])) for k in keys if cfg.get(k)}
+    total, caps = pathdepth.luxcore_depth_caps(depths)
     low = {k: v for k, v in caps.items() if v < total}
     if low:
         report.warn("unsupported-parameter", "LuxCore caps " + ", ".join(f"{k} bounces at {v}" for k, v in low.items())
                     + f" below the total depth {total} (path.pathdepth.*, LuxCore defaults 4/4/6); "
-                    "other targets apply the total to every kind of bounce")
+                    "other targets apply the total to every kind of bounce unless their writer "
+                    "folds the caps in")
 
 
 def _camera(scene, props, report):
