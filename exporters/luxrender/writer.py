@@ -227,7 +227,10 @@ def _luxcore_binding_depth(scene, r, itype, report) -> int:
     total = pathdepth.max_depth_to_lux_depth(r.max_depth)
     if r.max_depth < 2 or itype != "path":
         return total
-    from ..pbrt.options import luxcore_cfg_depths
+    try:        # the pbrt-rows helper is moving this to exporters/lux_depth.py (shared by every writer)
+        from ..lux_depth import luxcore_cfg_depths
+    except ImportError:
+        from ..pbrt.options import luxcore_cfg_depths
     cfg = luxcore_cfg_depths(scene)
     if cfg is None:
         return total
