@@ -53,3 +53,15 @@ def test_fbm_bump_renders_as_the_source(tmp_path):
     assert 0.9 < ratio < 1.1, ratio
     floor = aligned_psnr(render_file(src, "luxcore", seed=2, **kw), ref, "luxcore", "luxcore")
     assert aligned_psnr(lxs, ref, "lxs", "luxcore") > floor - 2.0
+
+
+def test_texture_space_frames():
+    """A pbrt 3-D texture (texture space = pbrt's world, Y-up) gets the change of basis to the Lux
+    (Blender, Z-up) world; a texture made in Blender (no record) stays in the world."""
+    from pbr_bridge.core.formulas import frames
+    from pbr_bridge.core.scene import SourceRecord, Texture
+    from pbr_bridge.exporters.luxrender.materials import texture_space
+    assert texture_space(Texture("n", "fbm", {"octaves": 8.0}, "float")) == ("global", None)
+    pbrt = Texture("n", "fbm", {"octaves": 8.0}, "float", source=SourceRecord("pbrt-v3", "Texture", "fbm"))
+    space, ctm = texture_space(pbrt)
+    assert space == "global" and np.allclose(ctm, frames.world_to_blender("pbrt-v3"))

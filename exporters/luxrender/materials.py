@@ -419,9 +419,8 @@ def texture_space(t):
     from ...core.formulas import frames
     from ..bake import _Baker
     space, m = _Baker.mapping3d(None, t)
-    fmt = t.source.format if t.source is not None else "pbrt"
-    try:
-        to_blender = frames.world_to_blender(fmt)
+    try:        # a texture made in Blender (no record): Blender's world, the Lux world
+        to_blender = frames.world_to_blender(t.source.format) if t.source is not None else np.eye(4)
     except Exception:
         to_blender = frames.world_to_blender("pbrt")
     if space != "global":
