@@ -18,6 +18,7 @@ import numpy as np
 from ...core import serialized
 from ...core.formulas import frames
 from ...core.scene import TextureRef
+from .. import lux_depth
 from .geometry import GeometryMixin
 from .lights import LightsMixin
 from ...core.assets import Assets
@@ -231,9 +232,14 @@ class SceneWriter(LightsMixin, GeometryMixin):
             t = "path"
         e = o.obj("integrator", t)
         accepted = _ACCEPTS.get(t, _ACCEPTS["path"])
-        if r.max_depth is not None and r.max_depth != -1:
+        depth = r.max_depth
+        if t in ("path", "volpath") and "max_depth" in accepted:
+            depth, why = lux_depth.single_max_depth(self.scene)
+            if why:
+                self.warn("unsupported-parameter", f"{why}: written as Mitsuba max_depth {depth}")
+        if depth is not None and depth != -1:
             if "max_depth" in accepted:
-                e.add(o.integer("max_depth", r.max_depth))
+                e.add(o.integer("max_depth", depth))
             elif t == "direct" and r.max_depth > 2:
                 self.warn("unsupported-parameter", f"max_depth {r.max_depth} dropped: {t} has no such parameter")
         if r.rr_depth is not None and r.rr_depth != 5 and "rr_depth" in accepted:

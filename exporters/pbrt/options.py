@@ -9,12 +9,12 @@ the parameters the canonical scene does not hold (Film ``scale``, ``cropwindow``
 """
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
 from ...core.formulas import camera as camf
 from ...core.formulas import frames, pathdepth
+from .. import lux_depth
+from ..lux_depth import luxcore_cfg_depths  # noqa: F401  (the LuxRender writer imports it from here)
 from .emit import ParamList, nums, raw_param, string
 
 FMT = "pbrt"
@@ -47,93 +47,19 @@ PBRT_INTEGRATOR_PARAMS = ("rrthreshold", "lightsamplestrategy", "regularize", "n
                           "photonsperiteration", "strategy", "samplelights", "samplebsdf")
 
 
-def luxcore_cfg_depths(scene) -> "dict | None":
-    """The integer depth keys (``path.maxdepth``, ``path.pathdepth.*``) of a LuxCore source .cfg, or
-    None when the scene is not from one.  The canonical scene keeps only the total, and the cfg
-    record drops the converted keys (``path.maxdepth``, ``path.pathdepth.total``): the source file
-    is read again for them (as importers/blender_builder.py does); the record's keys otherwise."""
-    if scene.source_format != "luxcore":
-        return None
-    keys = ("path.maxdepth", "path.pathdepth.total", "path.pathdepth.diffuse", "path.pathdepth.glossy",
-            "path.pathdepth.specular")
-    found = {}
-    path = scene.source_path or ""
-    props = None
-    if path.lower().endswith(".cfg") and os.path.isfile(path):
-        try:
-            from ...importers.luxcore.props import parse_file
-            props = parse_file(path)
-        except Exception:           # an unreadable cfg was reported by the reader
-            props = None
-    if props is not None:
-        for k in keys:
-            if k in props and props[k].values:
-                try:
-                    found[k] = int(float(props[k].values[0]))
-                except (TypeError, ValueError):
-                    pass
-        return found
-    for rec in scene.render.sources:
-        if rec.format == "luxcore" and rec.directive == "cfg":
-            for k in keys:
-                if k in rec.params and rec.params[k].value:
-                    try:
-                        found[k] = int(float(rec.params[k].value[0]))
-                    except (TypeError, ValueError):
-                        pass
-    return found
-
-
-def _used_materials(scene) -> list:
-    """The materials the scene's objects (and instance groups' members) scatter with, wrappers'
-    and mixes' children included; every material when no object names one."""
-    mats = scene.materials
-    objs = list(scene.objects) + [o for g in scene.instance_groups.values() for o in g.objects]
-    todo = [o.material for o in objs if o.material in mats]
-    if not todo:
-        return list(mats.values())
-    seen = {}
-    while todo:
-        n = todo.pop()
-        if n in seen or n not in mats:
-            continue
-        seen[n] = mats[n]
-        todo.extend(mats[n].children)
-    return list(seen.values())
-
-
 class OptionsMixin:
     def _luxcore_depth(self, r):
-        """Canonical max_depth to write: LuxCore's per-kind caps fold into pbrt's single depth.
-
-        A LuxCore path also ends when one kind of bounce reaches its cap (defaults 4/4/6 below a
-        total of 6); pbrt has one maxdepth. For the scene's scattering kinds the binding depth is
-        formulas.pathdepth.luxcore_binding_depth (exact with one kind, or when the total binds).
-        Measured, luxcore cornell (all matte, total 5, diffuse cap 4; 128 px, 64 spp): pbrt
-        maxdepth 4 (the total) 27.32 dB aligned, mean x1.042; maxdepth 3 (the cap) 29.68, x1.001
-        (floor 30.10)."""
-        if r.max_depth is None or r.max_depth < 2 or r.integrator not in ("", "path", "volpath"):
+        """Canonical max_depth to write: LuxCore's per-kind caps fold into pbrt's single depth
+        (exporters/lux_depth.py).  Measured, luxcore cornell (all matte, total 5, diffuse cap 4;
+        128 px, 64 spp): pbrt maxdepth 4 (the total) 27.32 dB aligned, mean x1.042; maxdepth 3
+        (the cap) 29.68, x1.001 (floor 30.10)."""
+        if r.integrator not in ("", "path", "volpath"):
             return r.max_depth
-        cfg = luxcore_cfg_depths(self.scene)
-        if cfg is None:
-            return r.max_depth
-        _, caps = pathdepth.luxcore_depth_caps(cfg)
-        mats = _used_materials(self.scene)
-        if any(m.kind == "passthrough" for m in mats):
-            return r.max_depth          # a material of unknown scattering: keep the total
-        kinds = {pathdepth.scattering_kind(m.kind, m.params) for m in mats} - {None}
-        if not kinds:
-            kinds = {"diffuse"}         # LuxCore's default material is matte
-        total = pathdepth.max_depth_to_lux_depth(r.max_depth)
-        depth, exact = pathdepth.luxcore_binding_depth(total, caps, sorted(kinds))
-        if depth == total:
-            return r.max_depth
-        self.warn("unsupported-parameter",
-                  f"LuxCore's per-kind path depth caps ({', '.join(f'{k} {caps[k]}' for k in sorted(kinds))}) "
-                  f"end this scene's paths before the total {total}: written as pbrt maxdepth "
-                  f"{pathdepth.max_depth_to_bounces(pathdepth.lux_depth_to_max_depth(depth))}"
-                  + ("" if exact else " (paths mixing these kinds may be longer in LuxCore)"))
-        return pathdepth.lux_depth_to_max_depth(depth)
+        depth, why = lux_depth.single_max_depth(self.scene)
+        if why:
+            self.warn("unsupported-parameter", f"{why}: written as pbrt maxdepth "
+                                               f"{pathdepth.max_depth_to_bounces(depth)}")
+        return depth
 
     # --- options block -------------------------------------------------------------
     def _source_extras(self, directive, pl, handled, type_=None):
