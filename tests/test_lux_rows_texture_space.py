@@ -65,3 +65,29 @@ def test_texture_space_frames():
     pbrt = Texture("n", "fbm", {"octaves": 8.0}, "float", source=SourceRecord("pbrt-v3", "Texture", "fbm"))
     space, ctm = texture_space(pbrt)
     assert space == "global" and np.allclose(ctm, frames.world_to_blender("pbrt-v3"))
+
+
+LXS_FBM = """LookAt 0 -4 0  0 0 0  0 0 1
+Camera "perspective" "float fov" [40]
+Film "fleximage" "integer xresolution" [16] "integer yresolution" [16]
+WorldBegin
+LightSource "infinite" "color L" [1 1 1]
+Texture "n" "float" "fbm" "float octaves" [4] "vector scale" [0.5 0.5 0.5]
+MakeNamedMaterial "m" "string type" ["matte"] "texture Kd" ["n"]
+NamedMaterial "m"
+Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point P" [-1 0 -1 1 0 -1 1 0 1 -1 0 1]
+WorldEnd
+"""
+
+
+def test_luxcore_writer_gives_a_foreign_3d_texture_its_mapping(tmp_path):
+    """LuxRender's fbm (coordinates "global" by default, scale 0.5: texture point = 2 p) written for
+    LuxCore: without mapping.type LuxCore takes uvmapping3d at the identity."""
+    src = tmp_path / "f.lxs"
+    src.write_text(LXS_FBM)
+    pipeline.write_scene(pipeline.read_file(str(src), Report()), str(tmp_path / "lc" / "f.cfg"), "luxcore", Report())
+    scn = (tmp_path / "lc" / "f.scn").read_text()
+    assert re.search(r'textures\.n\.mapping\.type = "globalmapping3d"', scn), scn
+    m = re.search(r"textures\.n\.mapping\.transformation = ([^\n]*)", scn)
+    assert m and np.allclose([float(x) for x in m.group(1).split()],
+                             [2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1])

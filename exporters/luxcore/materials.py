@@ -479,9 +479,38 @@ def write_texture(sink: Sink, t, assets, report) -> None:
             m.get("uscale", 1.0), m.get("vscale", 1.0), m.get("udelta", 0.0), m.get("vdelta", 0.0))
         m = dict(m, kind="uv", uscale=su, vscale=sv, udelta=du, vdelta=dv)
     _mapping(sink, prefix, m)
+    if src is None:
+        _texture_space(sink, prefix, t)
     if src is not None:
         for k, prm in src.params.items():
             sink.raw(prefix + k, prm)
+
+
+def _texture_space(sink, prefix, t):
+    """A 3-D procedural texture read from another format: LuxCore ``mapping.type`` (global /
+    local / uv mapping3d) and ``mapping.transformation`` (texture point = M p, 16 numbers
+    column-major) in LuxCore's world.  Without them LuxCore takes uvmapping3d at the identity
+    (its default): a LuxRender fbm (global by default) would run over the uv square.  M is the
+    source's (exporters/bake.py mapping3d: LuxRender ``coordinates``/``scale``/``rotate``/
+    ``translate``, pbrt's texture space = its world) times the change of basis from LuxCore's world
+    (Blender's) to the source's world (for "global" only)."""
+    from ...core.formulas import frames
+    from ...core.formulas import procedural as proc_f
+    from ..bake import _Baker
+    import numpy as np
+    if t.kind not in proc_f.KINDS or not proc_f.is_3d(t.kind, t.params):
+        return
+    space, m = _Baker.mapping3d(None, t)
+    if space == "global" and t.source is not None:
+        try:
+            m = np.asarray(m, dtype=np.float64) @ frames.world_from_blender(t.source.format) \
+                @ frames.world_to_blender("luxcore")
+        except Exception:
+            pass
+    sink.set(prefix + "mapping.type", '"' + {"global": "globalmapping3d", "local": "localmapping3d"}.get(
+        space, "uvmapping3d") + '"')
+    if not np.allclose(m, np.eye(4), atol=1e-12):
+        sink.set(prefix + "mapping.transformation", nums(np.asarray(m, dtype=np.float64).T.ravel()))
 
 
 def _mapping(sink, prefix, m):
