@@ -220,31 +220,19 @@ def _luxcore_binding_depth(scene, r, itype, report) -> int:
     """LuxRender ``maxdepth`` (LuxCore's count: ParseLXS passes it to LuxCore's path.maxdepth,
     which sets the total and every per-kind cap) for the canonical ``max_depth``; a LuxCore
     source's per-kind caps (default diffuse/glossy 4 below the total) fold into the one depth
-    LuxRender 1.x has, as the pbrt writer does (formulas.pathdepth.luxcore_binding_depth: exact
-    with one scattering kind, or when the total binds). Measured, luxcore cornell (all matte,
-    total 5, diffuse cap 4; 128 px, 64 spp, threads=1): the .lxs at maxdepth 5 rendered x1.040
-    (28.06 dB against the floor 30.10); with LuxCore's caps set on the parsed file x0.999, 29.86."""
+    LuxRender 1.x has (exporters/lux_depth.py single_max_depth, the rule of every one-depth
+    writer). Measured, luxcore cornell (all matte, total 5, diffuse cap 4; 128 px, 64 spp,
+    threads=1): the .lxs at maxdepth 5 rendered x1.040 (28.06 dB against the floor 30.10); with
+    LuxCore's caps set on the parsed file x0.999, 29.86."""
     total = pathdepth.max_depth_to_lux_depth(r.max_depth)
     if r.max_depth < 2 or itype != "path":
         return total
-    try:        # the pbrt-rows helper is moving this to exporters/lux_depth.py (shared by every writer)
-        from ..lux_depth import luxcore_cfg_depths
-    except ImportError:
-        from ..pbrt.options import luxcore_cfg_depths
-    cfg = luxcore_cfg_depths(scene)
-    if cfg is None:
+    from ..lux_depth import single_max_depth
+    depth, why = single_max_depth(scene)
+    if why is None:
         return total
-    _, caps = pathdepth.luxcore_depth_caps(cfg)
-    mats = scene.materials.values()
-    if any(m.kind == "passthrough" for m in mats):
-        return total                    # a material of unknown scattering: keep the total
-    kinds = {pathdepth.scattering_kind(m.kind, m.params) for m in mats} - {None} or {"diffuse"}
-    depth, exact = pathdepth.luxcore_binding_depth(total, caps, sorted(kinds))
-    if depth != total:
-        report.warn("unsupported-parameter",
-                    f"LuxCore's per-kind path depth caps ({', '.join(f'{k} {caps[k]}' for k in sorted(kinds))}) "
-                    f"end this scene's paths before the total {total}: written as LuxRender maxdepth {depth}"
-                    + ("" if exact else " (paths mixing these kinds may be longer in LuxCore)"))
+    depth = pathdepth.max_depth_to_lux_depth(depth)
+    report.warn("unsupported-parameter", f"{why}: written as LuxRender maxdepth {depth}")
     return depth
 
 
