@@ -88,7 +88,8 @@ def test_luxcore_global_mapping_becomes_the_texture_ctm(tmp_path):
 def test_float_mix_amount_gets_a_spectrum_twin_for_pbrt_v3(tmp_path):
     """pbrt-v3's mix reads a spectrum "amount"; luxcore simple-mat's float alpha texture stopped
     rs_pbrt ("Couldn't find spectrum texture ... amount"). Now a "color" twin is written and used;
-    the image channel (alpha) cannot be chosen in pbrt and is warned."""
+    pbrt has no image channel choice: both read the alpha channel written as its own grey image
+    (core.assets.channel_image), linear, not warned."""
     from conftest import scene_path
     src = scene_path("luxcore", "scenes", "simple-mat", "simple-mat.cfg")
     out = tmp_path / "v3" / "s.pbrt"
@@ -98,7 +99,9 @@ def test_float_mix_amount_gets_a_spectrum_twin_for_pbrt_v3(tmp_path):
     text = out.read_text()
     assert 'Texture "imagemap_alpha_rgb" "color" "imagemap"' in text
     assert '"texture amount" [ "imagemap_alpha_rgb" ]' in text
-    assert "image channel 'alpha' not selectable" in " ".join(str(w) for w in rep.warnings)
+    assert "image channel 'alpha' not selectable" not in " ".join(str(w) for w in rep.warnings)
+    assert text.count('"string filename" [ "textures/rgba_alpha.png" ]') == 2
+    assert (out.parent / "textures" / "rgba_alpha.png").is_file()
     img = render.render_file(str(out), "rs_pbrt", 24, 18, 2, 0)       # it renders (it stopped before)
     assert img.shape == (18, 24, 3) and np.isfinite(img).all()
     v4 = tmp_path / "v4" / "s.pbrt"

@@ -30,8 +30,22 @@ def texture_statement(w, t) -> str:
 
     cls = _CLASS.get(t.kind, t.kind)
     if t.kind == "image":
-        pl.string("filename", w.asset(p.pop("filename", "")))
-        enc = p.pop("encoding", None)
+        channel = p.pop("channel", None)
+        one = None
+        if channel not in (None, "rgb", "default"):
+            # pbrt reads a float image as its luminance and a colour image as RGB: no channel
+            # choice, so the channel as its own grey image of linear values (as LuxCore reads it)
+            g = p.get("gamma")
+            one = w.assets.channel_image(p.get("filename", ""), channel, 2.2 if g is None else float(g))
+            if one is None:
+                w.report.warn("approximated-texture", f"texture {t.name!r}: image channel {channel!r} not "
+                                                      f"selectable in {w.version}; the image's "
+                                                      f"{'luminance' if t.value_type == 'float' else 'RGB'} is used")
+        pl.string("filename", one or w.asset(p.pop("filename", "")))
+        p.pop("filename", None)
+        enc = "linear" if one else p.pop("encoding", None)
+        if one:
+            p.pop("encoding", None)
         if enc is not None:
             if v4:
                 pl.string("encoding", enc)
@@ -51,11 +65,6 @@ def texture_statement(w, t) -> str:
             pl.float("scale", p.pop("scale"))
         if "invert" in p:
             pl.bool("invert", p.pop("invert"))
-        if p.get("channel") not in (None, "rgb", "default"):
-            # pbrt reads a float image as its luminance and a colour image as RGB: no channel choice
-            w.report.warn("approximated-texture", f"texture {t.name!r}: image channel {p['channel']!r} not "
-                                                  f"selectable in {w.version}; the image's "
-                                                  f"{'luminance' if t.value_type == 'float' else 'RGB'} is used")
     elif t.kind == "scale":
         a, b = p.pop("tex", 1.0), p.pop("scale", 1.0)
         if v4:
