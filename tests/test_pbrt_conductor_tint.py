@@ -95,19 +95,24 @@ def test_rs_pbrt_plate_is_dimmed_by_the_factor(tmp_path):
     assert np.all(a / b > 0.9 * r0_new / r0) and np.all(a / b < 0.35), a / b
 
 
-def test_blender_view_folds_the_factor_into_ior_extinction(blender, tmp_path):
-    """The Metallic BSDF has no factor either: Blender shows the same folded eta/k (veach-mis ->
-    blender 16.5 -> 21.7 dB at 128x72, mean x1.18 -> x1.00); the stored canonical keeps the factor."""
+def test_blender_view_shows_the_grey_factor_as_an_exact_mix(blender, tmp_path):
+    """Blender shows a grey factor exactly: the Metallic BSDF with the source's eta/k in a Mix
+    Shader with a black Diffuse, factor 1 - s (formulas.cycles.factor_as_mix_weight; the earlier
+    fold into IOR/Extinction rose to 1 at grazing: veach-mis's plates x1.3); no fold warning."""
     from pbr_bridge.importers import blender_builder
     src = tmp_path / "a.xml"
     src.write_text(XML.format(sr=SR, e=", ".join(map(str, ETA)), k=", ".join(map(str, K))))
     rep = Report()
     blender_builder.build(pipeline.read_file(str(src), Report()), blender.context, rep, {})
-    node = blender.data.materials["plate"].node_tree.nodes["Metallic BSDF"]
-    n, k = np.array(node.inputs["IOR"].default_value), np.array(node.inputs["Extinction"].default_value)
-    assert np.allclose(_albedo(n, k), 0.3 * _albedo(ETA, K), rtol=1e-5)
-    assert node.distribution == "BECKMANN"
-    assert "specular_reflectance folded" in " ".join(str(w) for w in rep.warnings)
+    nodes = blender.data.materials["plate"].node_tree.nodes
+    metal = next(n for n in nodes if n.type == "BSDF_METALLIC")
+    assert np.allclose(metal.inputs["IOR"].default_value, ETA, rtol=1e-5)
+    assert np.allclose(metal.inputs["Extinction"].default_value, K, rtol=1e-5)
+    assert metal.distribution == "BECKMANN"
+    mix = next(n for n in nodes if n.type == "MIX_SHADER")
+    assert mix.inputs[0].default_value == pytest.approx(0.7)
+    assert mix.inputs[1].links[0].from_node == metal
+    assert "specular_reflectance folded" not in " ".join(str(w) for w in rep.warnings)
 
 
 MASK_XML = """<scene version="3.0.0">
