@@ -53,16 +53,22 @@ class Assets:
         if real in self.by_source:
             return self.by_source[real]
         stem, ext = os.path.splitext(os.path.basename(path))
+        ref, dst = self._new_file(folder, stem, ext, real)
+        shutil.copyfile(path, dst)
+        return ref
+
+    def _new_file(self, folder: str, stem: str, ext: str, key) -> tuple:
+        """A reference not yet taken (``NAME``, ``NAME_2``...) for a file this export writes, and
+        its path under the output folder (created), recorded as written for ``key``."""
         ref, i = f"{folder}/{stem}{ext}", 1
         while ref in self.sources:
             i += 1
             ref = f"{folder}/{stem}_{i}{ext}"
         dst = os.path.join(self.out_dir, *ref.split("/"))
         os.makedirs(os.path.dirname(dst), exist_ok=True)
-        shutil.copyfile(path, dst)
-        self.by_source[real], self.sources[ref] = ref, real
+        self.by_source[key], self.sources[ref] = ref, key
         self.files.append(dst)
-        return ref
+        return ref, dst
 
     def channel_image(self, path: str, channel: str, gamma: float = 1.0):
         """One channel of an image as its own grey file under ``textures/``, for a target whose
@@ -84,15 +90,8 @@ class Assets:
         else:
             out = np.round(np.clip(vals, 0.0, 1.0) * 65535.0).astype(np.uint16)
         stem = os.path.splitext(os.path.basename(path))[0]
-        ref, i = f"textures/{stem}_{channel}.png", 1
-        while ref in self.sources:
-            i += 1
-            ref = f"textures/{stem}_{channel}_{i}.png"
-        dst = os.path.join(self.out_dir, *ref.split("/"))
-        os.makedirs(os.path.dirname(dst), exist_ok=True)
+        ref, dst = self._new_file("textures", f"{stem}_{channel}", ".png", key)
         png.write_png(dst, out)
-        self.by_source[key], self.sources[ref] = ref, key
-        self.files.append(dst)
         return ref
 
 

@@ -33,3 +33,14 @@ def blender():
     from pbr_bridge import blender_register
     blender_register.ensure_registered()
     yield bpy
+
+
+def quad_ply(half: float = 1.0, plane: str = "xy") -> str:
+    """ASCII PLY text of a square of side 2 * ``half`` centred at the origin in ``plane`` ("xy":
+    normal +Z; "xz": normal -Y, facing a camera on -Y), as two triangles: the test scenes' card."""
+    h = f"{half:g}"
+    corners = [(f"-{h}", f"-{h}"), (h, f"-{h}"), (h, h), (f"-{h}", h)]
+    rows = [f"{a} {b} 0" if plane == "xy" else f"{a} 0 {b}" for a, b in corners]
+    return ("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+            + "\n".join(rows) + "\n3 0 1 2\n3 0 2 3\n")

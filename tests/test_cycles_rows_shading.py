@@ -23,7 +23,7 @@ from pbr_bridge.core import pipeline
 from pbr_bridge.core.formulas import cycles
 from pbr_bridge.core.report import Report
 
-from conftest import ROOT
+from conftest import ROOT, quad_ply
 
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 import render  # noqa: E402
@@ -191,22 +191,7 @@ def test_grey_coat_keeps_the_principled_coat(blender, tmp_path):
     assert not _nodes(blender, "green", "ShaderNodeBsdfMetallic")
 
 
-QUAD = """ply
-format ascii 1.0
-element vertex 4
-property float x
-property float y
-property float z
-element face 2
-property list uchar int vertex_indices
-end_header
--5 0 -5
-5 0 -5
-5 0 5
--5 0 5
-3 0 1 2
-3 0 2 3
-"""
+QUAD = quad_ply(5, "xz")
 
 
 @pytest.mark.parametrize("channel", ["alpha", "green", "colored_mean"])

@@ -7,28 +7,13 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, quad_ply
 
 from pbr_bridge.core import png
 from pbr_bridge.core.assets import Assets
 from pbr_bridge.core.formulas import textures as texf
 
-QUAD = """ply
-format ascii 1.0
-element vertex 4
-property float x
-property float y
-property float z
-element face 2
-property list uchar int vertex_indices
-end_header
--5 0 -5
-5 0 -5
-5 0 5
--5 0 5
-3 0 1 2
-3 0 2 3
-"""
+QUAD = quad_ply(5, "xz")
 
 
 def _rgba(tmp_path):

@@ -4,7 +4,7 @@ import os
 import numpy as np
 import pytest
 
-from conftest import scene_path
+from conftest import quad_ply, scene_path
 from pbr_bridge.core.formulas import fresnel
 from pbr_bridge.core.report import Report
 from pbr_bridge.exporters.luxcore import writer as lc_writer
@@ -43,22 +43,7 @@ scene.objects.e.material = coat_tex
 """
 
 
-QUAD_PLY = """ply
-format ascii 1.0
-element vertex 4
-property float x
-property float y
-property float z
-element face 2
-property list uchar int vertex_indices
-end_header
--1 -1 0
-1 -1 0
-1 1 0
--1 1 0
-3 0 1 2
-3 0 2 3
-"""
+QUAD_PLY = quad_ply(1, "xy")
 
 
 def _write_scene(tmp_path):
