@@ -49,6 +49,9 @@ def light(ob, report):
     m = exact_matrix(stored.matrix if isinstance(stored, cs.Light) else None, ob.matrix_world, p.matrix_hash)
     if l.use_temperature and tuple(l.color) != (1.0, 1.0, 1.0):
         report.warn("approximated-light", f"light {ob.name!r}: colour tint on a temperature dropped")
+    if is_uniform_sphere(l):
+        # a sphere light without soft falloff is a uniform emitting sphere (formulas.cycles)
+        return "object", sphere_from_light(ob, None, name, m)
     if l.type in ("POINT", "SPOT"):
         color, scale = _color(l, flights.blender_point_watts_to_intensity(l.energy))
         out = cs.Light(name, "spot" if l.type == "SPOT" else "point", color, scale, m)
@@ -92,3 +95,55 @@ def _area_object(ob, name, m, report):
     if l.spread < math.pi - 1e-6:
         report.warn("approximated-light", f"area light {ob.name!r}: spread {math.degrees(l.spread):g} dropped")
     return cs.Object(name, m @ local, cs.Shape(kind), emission=cs.Light(name, "area", color, scale))
+
+
+# --- sphere lights (helper blender-lights, session 4) ----------------------------------------------
+
+def is_uniform_sphere(l) -> bool:
+    """A Blender point light of radius > 0 with ``use_soft_falloff`` off: a sphere of uniform
+    radiance (Cycles 5.0; ``formulas.cycles.sphere_radiance_to_point_watts``)."""
+    return l.type == "POINT" and l.shadow_soft_size > 0 and not l.use_soft_falloff
+
+
+def sphere_emitter(ob, report):
+    """The canonical emitting sphere a light made by the builder for one stands for
+    (``importers.blender_lights.sphere_light_object``): the stored Object while the light is
+    as built, else derived from the light (its stored material, name and source kept); None
+    when the light is no longer a uniform sphere (it is then exported as a light)."""
+    from ..importers.blender_lights import sphere_light_hash
+    p = ob.pbr_bridge
+    stored = loads(p.canonical_json) if p.canonical_json else None
+    if not isinstance(stored, cs.Object):
+        stored = None
+    if stored is not None and p.fingerprint == st.fingerprint(sphere_light_hash(ob), p):
+        from .blender_walker import exact_matrix
+        stored.matrix = exact_matrix(stored.matrix, ob.matrix_world, p.matrix_hash)
+        return stored
+    if not is_uniform_sphere(ob.data):
+        return None
+    from .blender_walker import exact_matrix
+    m = exact_matrix(None, ob.matrix_world)
+    return sphere_from_light(ob, stored, stored.name if stored else ob.name, m)
+
+
+def sphere_from_light(ob, stored, name, m):
+    """A uniform sphere light -> canonical Object: a sphere of the light's radius at its
+    (unscaled: Cycles ignores the object's scale) matrix, with an area emitter of radiance
+    ``P / (4 pi^2 r^2)``.  While the light's own settings are as built (only moved), the
+    emission is ``stored``'s, exactly; while it is not moved either, the shape and matrix too."""
+    from ..importers.blender_lights import SPHERE_DATA_KEY, sphere_light_data_hash
+    l = ob.data
+    r = float(l.shadow_soft_size)
+    color, scale = _color(l, cycles.point_watts_to_sphere_radiance(l.energy, r))
+    emission = cs.Light(name, "area", color, scale)
+    shape = cs.Shape("sphere", {"radius": r})
+    material, source = "", None
+    if stored is not None:
+        material, source = stored.material, stored.source
+        if ob.get(SPHERE_DATA_KEY) == sphere_light_data_hash(ob) and stored.emission is not None:
+            emission = stored.emission
+            if st.matrix_hash(ob.matrix_world) == ob.pbr_bridge.matrix_hash:
+                shape, m = stored.shape, np.asarray(stored.matrix, np.float64)
+    p = ob.pbr_bridge
+    return cs.Object(name, m, shape, material=material, emission=emission,
+                     interior_medium=p.interior_medium, exterior_medium=p.exterior_medium, source=source)

@@ -22,6 +22,7 @@ from ..core import scene as cs
 from ..core.serialize import loads
 from ..importers import blender_state as st
 from ..importers.blender_instances import MATRIX_KEY
+from ..importers.blender_lights import SPHERE_EMITTER_KEY
 from . import blender_shading, blender_world
 
 
@@ -57,6 +58,7 @@ class Walker:
         self.offsets: dict = {}          # collection name -> translation by -instance_offset (or None)
         self.plain_exact: dict = {}      # object pointer -> exact matrix of a plain instance
         self.world_parts_stored = False  # the world came back stored, with its parts (a sun_sky's sun)
+        self.sphere_lights: set = set()  # pointers of lights exported as emitting spheres (objects)
 
     # --- render, camera, world -------------------------------------------------
     def render(self):
@@ -231,10 +233,24 @@ class Walker:
             o.matrix, o.instance_of = m, gname
             return [o]
         if ob.type == "LIGHT":
-            return []
+            return self._sphere_emitter(ob)
         if ob.type not in ("MESH", "CURVE", "SURFACE", "META", "FONT"):
             return []
         return self._geometry(ob, stored)
+
+    def _sphere_emitter(self, ob) -> list:
+        """An emitting sphere the builder made a sphere light of (``blender_light.sphere_emitter``),
+        in its place among the objects; [] for any other light (``lights`` exports it)."""
+        if not ob.get(SPHERE_EMITTER_KEY):
+            return []
+        from . import blender_light
+        o = blender_light.sphere_emitter(ob, self.report)
+        if o is None:
+            return []
+        self.sphere_lights.add(ob.as_pointer())
+        if ob.pbr_bridge.canonical_json:
+            o.name = self.unique_name(o.name, ob.name, ob.pbr_bridge.order)
+        return [o]
 
     def _geometry(self, ob, stored):
         p = ob.pbr_bridge
@@ -305,6 +321,8 @@ class Walker:
         for ob in sorted(self._scene_objects("LIGHT"), key=_order_key):
             if ob.get("pbr_bridge_world_part") and self.world_parts_stored:
                 continue
+            if ob.as_pointer() in self.sphere_lights:      # exported among the objects
+                continue
             kind, el = blender_light.light(ob, self.report)
             if ob.data.pbr_bridge.canonical_json:
                 el.name = self.unique_name(el.name, ob.name, ob.data.pbr_bridge.order + (1 << 20))
@@ -328,7 +346,8 @@ class Walker:
             yield ob
 
     def objects(self):
-        obs = sorted((o for o in self._scene_objects() if o.type not in ("LIGHT", "CAMERA")), key=_order_key)
+        obs = sorted((o for o in self._scene_objects() if o.type != "CAMERA" and
+                      (o.type != "LIGHT" or o.get(SPHERE_EMITTER_KEY))), key=_order_key)
         self.prepare_plain(obs)
         for ob in obs:
             self.s.objects.extend(self.objects_of(ob))
@@ -397,7 +416,7 @@ def _plain_matrix64(ob):
 
 def _order_key(ob):
     o = ob.pbr_bridge.order
-    if ob.type == "LIGHT":
+    if ob.type == "LIGHT" and not ob.get(SPHERE_EMITTER_KEY):
         o = ob.data.pbr_bridge.order
     return (0 if o >= 0 else 1, o, ob.name)
 

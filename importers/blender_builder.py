@@ -364,9 +364,13 @@ class Builder:
             else:
                 ob.instance_type = "COLLECTION"
                 ob.instance_collection = g
+        elif self.opt.get("sphere_lights", True) and blender_lights.sphere_light_frame(o) is not None:
+            # an emitting sphere as a Cycles sphere light (analytic sampling; blender_lights)
+            ob = blender_lights.sphere_light_object(o, *blender_lights.sphere_light_frame(o), self.s, self.report)
         else:
             ob = bpy.data.objects.new(o.name, self.mesh_for(o))
-        ob.matrix_world = _matrix(o.matrix)
+        if ob.type != "LIGHT":
+            ob.matrix_world = _matrix(o.matrix)
         if ob.type == "MESH":
             bm = self.emissive_material(o) if o.emission is not None else self.material(o.material)
             if bm is not None:
@@ -384,7 +388,8 @@ class Builder:
         p.source_matrix = matrix_text(o.matrix)
         p.emission_json = dumps(o.emission) if o.emission is not None else ""
         _record(p, o, order)
-        self.pending.append((p, lambda mw: st.object_hash(ob, mw), ob))
+        hash_of = blender_lights.sphere_light_hash if ob.type == "LIGHT" else st.object_hash
+        self.pending.append((p, lambda mw: hash_of(ob, mw), ob))
         return ob
 
     def instance_groups(self):

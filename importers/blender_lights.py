@@ -280,3 +280,112 @@ def world_sun_object(wd: cs.World, report):
                 f"measured irradiance (T={turbidity:g}, zenith {zenith:.1f} deg)")
     return ob
 
+
+
+# --- emitting spheres as Cycles sphere lights (helper blender-lights, session 4) -----------------
+
+#: Object property marking a Blender light that stands for a canonical emitting sphere (the
+#: walker gives the canonical Object back, among the objects, in its import order).
+SPHERE_EMITTER_KEY = "pbr_bridge_sphere_emitter"
+
+
+def _full_sphere(params) -> bool:
+    r = float(params.get("radius", 1.0))
+    zmin, zmax = params.get("zmin"), params.get("zmax")
+    return (zmin is None or float(zmin) <= -r) and (zmax is None or float(zmax) >= r) and \
+        float(params.get("phimax", 360.0)) >= 360.0
+
+
+def sphere_light_frame(o: cs.Object):
+    """(world radius, rigid 4x4 matrix) when canonical object ``o`` is an emitting full sphere
+    a Cycles sphere light renders (a uniform constant emitter facing out, a similarity transform
+    without reflection, no motion); else None (it stays an emitting mesh).
+
+    Why: Cycles samples a tessellated sphere's emission triangle by triangle, a sphere light
+    as one analytic solid angle: veach-mis's three spheres (3968 triangles) rendered 28.5 dB
+    as meshes, 30.5-31.4 dB as sphere lights at the same spp."""
+    sh, em = o.shape, o.emission
+    if em is None or sh is None or sh.kind != "sphere" or sh.mesh or sh.flip_normals or o.instance_of:
+        return None
+    if o.motion_matrix is not None or isinstance(em.color, cs.TextureRef) or not _full_sphere(sh.params):
+        return None
+    if not (isinstance(em.color, (int, float, cs.Blackbody, cs.Spectrum)) or
+            (isinstance(em.color, tuple) and len(em.color) == 3)):
+        return None
+    m = np.asarray(o.matrix, dtype=np.float64)
+    if not np.allclose(m[3], (0.0, 0.0, 0.0, 1.0)):
+        return None
+    a = m[:3, :3]
+    sv = np.linalg.svd(a, compute_uv=False)
+    if sv[0] <= 0 or sv[-1] < sv[0] * (1 - 1e-6) or np.linalg.det(a) <= 0:
+        return None         # an ellipsoid, or a mirrored sphere (its orientation is the reader's)
+    s = float(np.cbrt(np.linalg.det(a)))
+    rigid = np.eye(4)
+    rigid[:3, :3] = a / s
+    rigid[:3, 3] = m[:3, 3]
+    return s * float(sh.params.get("radius", 1.0)), rigid
+
+
+def _black(scene: cs.Scene, name: str, depth: int = 0) -> bool:
+    """Material ``name`` reflects nothing (a diffuse of reflectance 0, possibly two-sided)."""
+    m = scene.materials.get(name)
+    if m is None or depth > 4:
+        return False
+    if m.kind == "two_sided" and m.children:
+        return all(_black(scene, c, depth + 1) for c in m.children)
+    col = m.params.get("reflectance")
+    return m.kind == "diffuse" and isinstance(col, (int, float, tuple)) and \
+        not any(float(c) for c in (col if isinstance(col, tuple) else (col,)))
+
+
+def sphere_light_object(o: cs.Object, radius: float, rigid, scene: cs.Scene, report):
+    """A Blender point light of radius ``radius`` with ``use_soft_falloff`` off: a sphere of
+    uniform radiance ``L``, power ``formulas.cycles.sphere_radiance_to_point_watts`` (measured
+    in tests/test_blender_sphere_lights.py), visible to camera rays as the source's sphere is
+    (Blender makes lights invisible to the camera by default)."""
+    import bpy
+    from .blender_builder import _matrix
+    em = o.emission
+    data = bpy.data.lights.new(o.name or "sphere", "POINT")
+    ob = bpy.data.objects.new(o.name or "sphere", data)
+    ob.matrix_world = _matrix(rigid)
+    if isinstance(em.color, cs.Blackbody):
+        data.use_temperature = True
+        data.temperature = em.color.temperature
+        rgb = (em.color.scale,) * 3
+        report.warn("approximated-light", f"{o.name}: blackbody emission normalised by Blender, not to peak 1")
+    else:
+        rgb = value_rgb(em.color, report, "emission")
+    color, mag = _split(tuple(c * em.scale for c in rgb))
+    data.color = color
+    data.energy = cycles.sphere_radiance_to_point_watts(mag, radius)
+    data.shadow_soft_size = radius
+    data.use_soft_falloff = False
+    ob.visible_camera = True
+    ob[SPHERE_EMITTER_KEY] = True
+    ob[SPHERE_DATA_KEY] = sphere_light_data_hash(ob)
+    light_props(data.pbr_bridge, em)
+    # measured (Cycles 5.0.1): a sphere light is added to what lies behind it and casts no shadow
+    report.warn("approximated-light", f"emitting sphere {o.name!r} shown as a Cycles sphere light: it "
+                "occludes nothing (what lies behind it shows through; other lights pass it)")
+    if o.material and not _black(scene, o.material):
+        report.warn("approximated-material", f"emitting sphere {o.name!r}: its surface BSDF "
+                    f"{o.material!r} not shown (a Cycles light only emits)")
+    return ob
+
+
+def sphere_light_hash(ob, mw=None) -> str:
+    """The Blender part of a sphere light's fingerprint: the light's own hash plus its falloff
+    (soft falloff on is no longer a uniform sphere)."""
+    from .blender_state import light_hash
+    return f"{light_hash(ob, mw)}{'s' if ob.data.use_soft_falloff else ''}"
+
+
+#: Object property: the sphere light's own settings as built (``sphere_light_data_hash``), so that
+#: a moved light keeps its exact emission.
+SPHERE_DATA_KEY = "pbr_bridge_sphere_data"
+
+
+def sphere_light_data_hash(ob) -> str:
+    """The sphere light's settings without its placement (colour, power, radius, falloff...)."""
+    return sphere_light_hash(ob, np.eye(4, dtype=np.float32))

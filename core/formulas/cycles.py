@@ -247,3 +247,31 @@ def schlick_coat_colours(ior: float, tint, base):
     f0 = tuple(min(max(f * float(t), 0.0), 1.0) for t in tint)
     under = tuple(min(max(float(b) * (1.0 - c), 0.0), 1.0) for b, c in zip(base, f0))
     return f0, under
+
+
+# --- sphere lights (helper blender-lights, session 4) --------------------------------------------
+
+def sphere_radiance_to_point_watts(radiance: float, radius: float) -> float:
+    """A uniform sphere emitter of radius ``r`` and radiance ``L`` -> the power ``P`` of a
+    Cycles point light of radius ``r`` with ``use_soft_falloff`` off: ``P = 4 pi^2 r^2 L``.
+
+    Fact (Cycles 5.0 ``scene/light.cpp``: a point light's strength is divided by ``4 pi`` (the
+    intensity ``P / (4 pi)``, as for a radius 0) and by the disk area ``pi r^2`` the sphere
+    shows from afar: the sphere's radiance is ``P / (4 pi^2 r^2)``; a Lambertian sphere of
+    radiance L emits ``L pi 4 pi r^2``).  Measured by rendering (Cycles 5.0.1, 48x48, 64 spp,
+    ``tests/test_blender_sphere_lights.py``): r 0.5, P 100 W seen directly renders 10.1321 against
+    ``100 / pi^2`` = 10.1321; the object's scale does not scale the radius (the same image at
+    scale 2).  With ``use_soft_falloff`` on (Blender's default) the light is not a uniform sphere
+    (its irradiance near the sphere is softened).  Exact algebra; domain ``r > 0``, ``L >= 0``."""
+    r = float(radius)
+    if r <= 0:
+        raise ValueError("sphere light of radius <= 0")
+    return 4.0 * math.pi * math.pi * r * r * float(radiance)
+
+
+def point_watts_to_sphere_radiance(power: float, radius: float) -> float:
+    """Inverse of :func:`sphere_radiance_to_point_watts`: ``L = P / (4 pi^2 r^2)``."""
+    r = float(radius)
+    if r <= 0:
+        raise ValueError("sphere light of radius <= 0")
+    return float(power) / (4.0 * math.pi * math.pi * r * r)
