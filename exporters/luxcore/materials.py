@@ -5,6 +5,7 @@ import os
 
 from ...core.formulas import roughness as rough_f
 from ...core.formulas import textures as tex_f
+from ...core.material_forms import additive_lobes, pbrt3_additive  # noqa: F401  (re-exported: shared with Mitsuba and the Blender view)
 from ...core.scene import MATERIAL_PARAMS, Material, TextureRef
 from ...importers.luxcore import materials as rmat
 from ...importers.luxcore import textures as rtex
@@ -149,47 +150,6 @@ def _scaled_conductor(sink, scene, mat, s, out_name, report):
     sink.set(prefix + "material1", '"' + metal + '"')
     sink.set(prefix + "material2", '"' + black + '"')
     sink.set(prefix + "amount", fmt_float(1.0 - s))
-
-
-def pbrt3_additive(mat):
-    """(amount, kd', n, exact) of formulas.fresnel.pbrt3_additive_as_mix for a coated_diffuse
-    read from a pbrt-v3 ``plastic`` or ``uber`` (the record says which) with constant Kd, Ks and
-    roughness; else None (a textured parameter keeps the glossy2 coating)."""
-    src = mat.source
-    if mat.kind != "coated_diffuse" or src is None or src.format != "pbrt-v3" or src.type not in ("plastic", "uber"):
-        return None
-    p = mat.params
-    vals = [p.get("reflectance", MATERIAL_PARAMS["coated_diffuse"]["reflectance"]),
-            p.get("specular_reflectance", 1.0), p.get("int_ior", 1.5), p.get("alpha_u", 0.0), p.get("alpha_v", 0.0)]
-    if any(isinstance(v, TextureRef) for v in vals):
-        return None
-    from ...core.formulas import fresnel as fresnel_f
-    from ...core.formulas import spectra
-    from ...core.scene import Spectrum
-    kd, ks = (spectra.to_rgb(v) if isinstance(v, Spectrum) else v for v in vals[:2])
-    a, kd2, n, exact = fresnel_f.pbrt3_additive_as_mix(kd, ks, float(vals[2]), swapped=src.type == "plastic")
-    if abs(n - 1.0) < 1e-12:        # index 1 (caustic-glass's uber): no specular lobe at all, F = 0
-        a, kd2 = 0.0, fresnel_f.pbrt3_additive_as_mix(kd, 0.0)[1]
-    return a, kd2, n, exact
-
-
-def additive_lobes(mat, additive, spectral_eta: bool):
-    """The two canonical lobes of :func:`pbrt3_additive`: (Lambert diffuse, k = 0 conductor).
-    ``spectral_eta``: n and k as flat Spectra (written exactly as a luxpop .nk file by the
-    LuxRender writer, whose fresnelcolor cannot say n < 1)."""
-    _, kd2, n, _ = additive
-    p = mat.params
-    eta, k = (n, n, n), (0.0, 0.0, 0.0)
-    if spectral_eta:
-        import numpy as np
-        from ...core.scene import Spectrum
-        wl = np.array([300.0, 900.0])
-        eta, k = Spectrum(wl, np.array([n, n])), Spectrum(wl, np.zeros(2))
-    lambert = Material(mat.name + "_lambert", "diffuse", {"reflectance": kd2})
-    spec = Material(mat.name + "_specular", "conductor",
-                    {"eta": eta, "k": k, "alpha_u": p.get("alpha_u", 0.0), "alpha_v": p.get("alpha_v", p.get("alpha_u", 0.0)),
-                     "distribution": p.get("distribution", "ggx")})
-    return lambert, spec
 
 
 def _pbrt3_additive_mix(sink, scene, mat, additive, out_name, report, target):
@@ -354,8 +314,44 @@ def _metal2(sink, scene, mat, p, prefix, out_name, report):
         from ...core.formulas import spectra
         report.warn("approximated-material", f"{mat.name!r}: spectral eta/k written as LuxCore RGB n/k")
         eta, k = spectra.conductor_rgb(eta, k)
+    if tint is None:
+        back = _source_nk_of_fit(mat, eta, k)
+        if back is not None:            # LuxCore's own pair, rendered by LuxCore's own curve
+            for key, v in zip(("n", "k"), back):
+                if v is not None:
+                    sink.set(prefix + key, color(v, sink, out_name + "_" + key, "unbounded"))
+            return
     sink.set(prefix + "n", color(eta, sink, out_name + "_n", "unbounded"))
     sink.set(prefix + "k", color(k, sink, out_name + "_k", "unbounded"))
+
+
+def _source_nk_of_fit(mat, eta, k):
+    """A LuxCore metal2's own n/k (None where the source left LuxCore's default 0.5) when the
+    canonical eta/k are still the reader's fit of them (formulas.lux_fresnel.exact_eta_k_for_lux,
+    importers/luxcore/materials.py): LuxCore renders its own pair with its own Fresnel curve,
+    exactly, where the fitted pair follows another LuxCore curve (luxcore alloy -> LuxCore
+    35.34 dB with the fit written, 36.37 with the source's defaults; floor 36.41).  None when
+    the material is not such a metal2 or its eta/k were changed (in Blender, say)."""
+    import numpy as np
+    from ...core.formulas import lux_fresnel
+    src = mat.source
+    if src is None or src.format != "luxcore" or src.type != "metal2" or isinstance(eta, TextureRef) \
+            or isinstance(k, TextureRef):
+        return None
+
+    def own(key):
+        if key not in src.params:
+            return None
+        vals = [float(x) for x in src.params[key].value]
+        return vals[0] if len(vals) == 1 else tuple(vals)
+    try:
+        n0, k0 = own("n"), own("k")
+        fit_e, fit_k, _, _ = lux_fresnel.exact_eta_k_for_lux(0.5 if n0 is None else n0, 0.5 if k0 is None else k0)
+        same = np.allclose(np.broadcast_to(fit_e, np.broadcast(fit_e, eta).shape), eta, rtol=1e-9, atol=1e-12) \
+            and np.allclose(np.broadcast_to(fit_k, np.broadcast(fit_k, k).shape), k, rtol=1e-9, atol=1e-12)
+    except (TypeError, ValueError):
+        return None
+    return (n0, k0) if same else None
 
 
 def _specular_tint(mat, p, report):
