@@ -1100,6 +1100,22 @@ CAUSES: list = [
           "with both; LuxCore's floor 23.25 (box 0.5 px 23.70, gaussian 2 px 22.37, lightstrategy UNIFORM "
           "22.78). The row: 24.02 / 23.97 dB aligned against a noise-only prediction of 25.89.",
           kind="renderer", partial=True, when=short_above(1.0)),
+    # blender-lights helper (session 4): the emitting spheres as Cycles sphere lights; bench
+    # --scene "veach-mis (mitsuba3)" --targets pbrt-v4,blender --no-knobs into /tmp/blender-lights-bench,
+    # the saved imported.blend rendered by bench/render.py render_file(..., "cycles"), 128x72
+    Cause("veach-mis (mitsuba3)", "blender",
+          "Cycles' own noise at equal spp (the sphere lights now analytic)",
+          "the three emitting spheres are Cycles sphere lights now (importers/blender_lights.py: a point "
+          "light of the sphere's radius, soft falloff off, P = 4 pi^2 r^2 L, visible to the camera), "
+          "which Cycles samples by the sphere's solid angle as Mitsuba does, instead of 3968-triangle "
+          "mesh lights. What is left is Cycles' noise at 64 spp (its tent filter importance-sampled, one "
+          "pixel per sample, where Mitsuba splats it) and ~0.5 dB that remains at 512 spp.",
+          "bench 28.51 -> 30.54 dB aligned (floor 33.81; mean x1.003 -> x1.022; Cycles render 4.6 -> 1.4 s); "
+          "the blend at seeds 0 / 1: 30.92 / 31.05; Cycles' seed-to-seed 29.88 (noise alone predicts "
+          "31.4); at 512 spp 32.80 (the mesh lights 32.55). Measured trade: the lights hidden from the "
+          "camera (Blender's default for lights) 22.30 dB, mean x0.37: kept visible.",
+          kind="renderer", partial=True,
+          when=all_of(warned("shown as a Cycles sphere light"), ratio_between(0.97, 1.05), short_above(1.0))),
 ]
 
 
@@ -1244,6 +1260,12 @@ RULED_OUT: list = [
     RuledOut("mitsuba-cbox (mitsuba 0.5)", "luxcore",
              "the reflectance and emission spectra reduced to RGB: the LuxCore render is x1.002/1.002/1.001 "
              "of the source per channel (128 px, 64 spp, threads=1) and 41.75 dB from it at 512 spp"),
+    # blender-lights helper (session 4)
+    RuledOut("veach-mis (mitsuba3)", "blender",
+             "that a Cycles sphere light occludes nothing (measured: what lies behind it shows through and "
+             "other lights' shadow rays pass it): the imported.blend with a black diffuse sphere of 0.99 r "
+             "inside each light renders 30.93 / 31.07 dB at seeds 0 / 1 (30.92 / 31.05 without), 32.82 at "
+             "512 spp (32.80), the mean x1.011 -> x1.000"),
 ]
 
 
