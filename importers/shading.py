@@ -11,7 +11,9 @@ Kind -> nodes (Blender 5.0):
   physical-conductor Fresnel (per-channel eta, k), a grey specular_reflectance as
   a Mix with a black Diffuse (exact), a perfect reflector (preset none) as a
   Glossy BSDF of colour specular_reflectance (exact); coated_diffuse /
-  coated_conductor -> Principled BSDF with a coat (a coated_diffuse with a
+  coated_conductor -> Principled BSDF with a coat (a pbrt-v3 plastic / uber: Mix
+  of a Diffuse and a k = 0 physical-conductor Metallic BSDF, core.material_forms;
+  a coated_diffuse with a
   coloured coat tint: Schlick coat = Metallic F82, white edge tint, + Diffuse of
   the base x (1 - F0)); one-sided emitters sample their emitting side only;
   diffuse_transmission ->
@@ -27,6 +29,7 @@ import math
 
 from ..core import scene as cs
 from ..core.formulas import cycles, roughness as fr
+from ..core.material_forms import pbrt3_additive
 from .shading_metals import MetalNodes, cs_float
 from .shading_textures import X0, TextureNodes, value_float, value_rgb  # noqa: F401  (value_rgb: used by blender_lights)
 
@@ -111,6 +114,8 @@ class Graph(TextureNodes, MetalNodes):
             return n.outputs[0]
         elif k == "conductor":
             return self.conductor(p, x, y, normal).outputs[0]
+        elif k == "coated_diffuse" and pbrt3_additive(mat) is not None:
+            return self.pbrt3_additive_mix(mat, x, y, normal)
         elif k == "coated_diffuse" and self._coloured_tint(p.get("specular_reflectance")):
             return self.schlick_coat(name, p, x, y, normal)
         elif k in ("coated_diffuse", "coated_conductor"):

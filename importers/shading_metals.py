@@ -101,6 +101,32 @@ class MetalNodes:
         self.link(base.outputs[0], add.inputs[1])
         return add.outputs[0]
 
+    def pbrt3_additive_mix(self, mat, x, y, normal):
+        """pbrt-v3 plastic / uber (a Lambert lobe and a dielectric GGX lobe ADDED; the plastic's
+        Fresnel with swapped indices, total reflection past a 41.8 deg half-angle) as a Mix Shader
+        of factor a: Diffuse BSDF (kd') and Metallic BSDF (physical conductor, IOR n, Extinction 0,
+        GGX, the lobe's alpha) -- ``(1 - a) diffuse(kd') + a conductor(n, 0)``, exact for a grey Ks
+        and Kd + Ks <= 1 (core.material_forms, formulas.fresnel.pbrt3_additive_as_mix).  The
+        canonical coated_diffuse stays in the material's canonical_json for the walker."""
+        from ..core.material_forms import additive_lobes, additive_warning, pbrt3_additive
+        additive = pbrt3_additive(mat)
+        a, _, n, exact = additive
+        lambert, spec = additive_lobes(mat, additive)
+        msg = additive_warning(mat, n, exact, "Blender", "Diffuse and Metallic BSDF")
+        if msg:
+            self.report.warn("approximated-material", msg)
+        d = self.node("ShaderNodeBsdfDiffuse", x - X0, y)
+        d.inputs["Color"].default_value = (*lambert.params["reflectance"], 1.0)
+        self._normal(d, normal)
+        if a == 0.0:
+            return d.outputs[0]
+        mix = self.node("ShaderNodeMixShader", x, y)
+        mix.inputs[0].default_value = a
+        metal = self.conductor(spec.params, x - X0, y - 300, normal)
+        self.link(d.outputs[0], mix.inputs[1])
+        self.link(metal.outputs[0], mix.inputs[2])
+        return mix.outputs[0]
+
     def conductor(self, p, x, y, normal=None):
         """Metallic BSDF with the physical-conductor Fresnel; a grey ``specular_reflectance`` as a
         Mix with a black Diffuse (exact), a coloured one folded into IOR/Extinction.  A perfect

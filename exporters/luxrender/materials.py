@@ -63,7 +63,8 @@ def write_material(out: Out, scene, mat, name: str, report) -> None:
         report.warn("approximated-material", f"{mat.name!r}: rough dielectric of alpha <= {SMOOTH_ALPHA:g} "
                     "written as LuxRender glass")
         mat = smooth
-    from ..luxcore.materials import additive_lobes, pbrt3_additive, warn_additive
+    from ...core.material_forms import additive_lobes, pbrt3_additive
+    from ..luxcore.materials import warn_additive
     additive = pbrt3_additive(mat)
     if additive is not None and not wrappers:
         # pbrt-v3 plastic / uber: Lambert + dielectric lobe added (exporters/luxcore/materials.py

@@ -13,6 +13,7 @@ import numpy as np
 
 from ...core.formulas import fresnel
 from ...core.formulas import spectra
+from ...core.material_forms import additive_lobes, additive_warning, pbrt3_additive
 from ...core.scene import MATERIAL_PARAMS, Spectrum, TextureRef
 from .xmlout import E, record_element
 
@@ -140,6 +141,8 @@ class MaterialWriter:
             if plugin == "roughconductor":
                 self.roughness(e, p, mat)
             self.extras(e, mat, plugin)
+        elif k == "coated_diffuse" and pbrt3_additive(mat) is not None:
+            e = self.pbrt3_additive_blend(mat, mid)
         elif k == "coated_diffuse" and _same(p.get("int_ior", 1.49), p.get("ext_ior", 1.000277)):
             # no index step, no Fresnel reflection: the coating is invisible (Mitsuba rejects equal indices)
             self.w.warn("approximated-material", f"{mat.name}: coating with equal indices written as diffuse")
@@ -287,6 +290,27 @@ class MaterialWriter:
             if c.tag == "ref":
                 c.attrs["id"] = self.w.mat_ids.get(c.attrs["id"], self.w.tex_ids.get(c.attrs["id"], c.attrs["id"]))
             self._fix_refs(c)
+
+    def pbrt3_additive_blend(self, mat, mid: str) -> E:
+        """pbrt-v3 plastic / uber (a Lambert lobe and a dielectric GGX lobe ADDED, the plastic's
+        Fresnel with swapped indices) as ``blendbsdf`` (weight a: ``(1 - a) diffuse(kd') + a
+        roughconductor(eta n, k 0)``, core.material_forms / formulas.fresnel.pbrt3_additive_as_mix).
+        Mitsuba 3's conductor Fresnel with eta 1/1.5, k 0 is the dielectric one with total
+        reflection past 41.8 deg (checked: its smooth conductor's sampled weight equals
+        fresnel.conductor_reflectance to 1e-6 at 0-80 deg, 1.0 from 42 deg).  As roughplastic
+        (a coating, no total reflection, the diffuse raised by fresnel.additive_to_coated_diffuse)
+        killeroo-simple's kangaroos rendered too dark at grazing half-angles."""
+        additive = pbrt3_additive(mat)
+        a, _, n, exact = additive
+        lambert, spec = additive_lobes(mat, additive)
+        msg = additive_warning(mat, n, exact, "Mitsuba blendbsdf", "diffuse and roughconductor")
+        if msg:
+            self.w.warn("approximated-material", msg)
+        if a == 0.0:
+            return self.material(lambert, mid)
+        e = self.out.obj("bsdf", "blendbsdf", mid)
+        e.add(self.out.float("weight", a), self.material(lambert, ""), self.material(spec, ""))
+        return e
 
     def additive_diffuse(self, mat, plugin):
         """The diffuse reflectance to write for a coated_diffuse.  A pbrt ``plastic``/``uber``
