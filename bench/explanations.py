@@ -1116,6 +1116,26 @@ CAUSES: list = [
           "camera (Blender's default for lights) 22.30 dB, mean x0.37: kept visible.",
           kind="renderer", partial=True,
           when=all_of(warned("shown as a Cycles sphere light"), ratio_between(0.97, 1.05), short_above(1.0))),
+    # --- helper pbrt3-plastic (session 4): pbrt-v3 plastic for Mitsuba and the Blender view ----------
+    Cause("killeroo-simple (pbrt-v3)", "mitsuba*", "pbrt-v3 plastic written as a roughplastic coating",
+          "pbrt-v3's plastic adds a Lambert lobe and a GGX lobe whose Fresnel is FresnelDielectric(1.5, 1) "
+          "(pbrt-v3 issue #210): total reflection past a 41.8 deg half-angle. Mitsuba's roughplastic is a "
+          "coating without it (and its diffuse was only raised on average).",
+          "bench 128 px 64 spp (floor 34.17): as roughplastic 30.96 dB (mitsuba-3 and -0.6, mean x0.998); "
+          "as blendbsdf(weight Ks) of diffuse Kd/(1-Ks) and roughconductor eta 1/1.5 k 0 (same alpha): "
+          "34.10 (mean x0.996). Mitsuba 3's conductor with eta 1/1.5, k 0 samples F equal to "
+          "fresnel.conductor_reflectance (1e-6, 1.0 from 42 deg).",
+          fix="exporters/mitsuba/materials.py pbrt3_additive_blend (core/material_forms.py) (done).",
+          when=all_of(output_has('type="roughplastic"'), short_above(1.0))),
+    Cause("killeroo-simple (pbrt-v3)", "blender", "pbrt-v3 plastic shown as a Principled coat",
+          "the same plastic as a Principled BSDF with a coat (no total reflection of the swapped Fresnel).",
+          "bench 128 px 64 spp (floor 34.17): 31.87 dB (mean x0.998); as Mix (factor Ks) of Diffuse "
+          "Kd/(1-Ks) and Metallic BSDF (physical conductor, IOR 1/1.5, Extinction 0, GGX): 34.11 (x1.000).",
+          fix="importers/shading_metals.py pbrt3_additive_mix (core/material_forms.py) (done).",
+          when=all_of(Signature("the import shows no Diffuse + Metallic mix",
+                                lambda r: "Diffuse and Metallic BSDF" not in (r.get("import_warning_details") or "")
+                                and "Diffuse and Metallic BSDF" not in (r.get("warning_details") or "")),
+                      short_above(1.0))),
 ]
 
 
