@@ -1136,6 +1136,23 @@ CAUSES: list = [
                                 lambda r: "Diffuse and Metallic BSDF" not in (r.get("import_warning_details") or "")
                                 and "Diffuse and Metallic BSDF" not in (r.get("warning_details") or "")),
                       short_above(1.0))),
+
+    # lead (session 4)
+    Cause("cornell-sample", "mitsuba-*", "Mitsuba's own noise (independent sampler for pbrt's halton)",
+          "after the fix (exporters/mitsuba/geometry.py: a mesh without normals written with face_normals, "
+          "as the canonical rule and pbrt shade it; Mitsuba smoothed the gold box's 8 shared vertices: "
+          "28.33 -> 30.39 dB, the box's block x1.45 -> ~x1.0) the render has the source's brightness and "
+          "its error is Mitsuba's sampling noise: the written file's Mitsuba seed-to-seed PSNR is below "
+          "rs_pbrt's (halton, which Mitsuba 3 lacks, written as independent).",
+          "128 px 64 spp: Mitsuba seeds 1 / 2 of the written file 29.44 dB apart (rs_pbrt's floor 32.01); "
+          "each against the reference 30.72 / 30.39, mean x1.002.",
+          kind="renderer", when=all_of(output_has('name="face_normals"'), short_above(1.0))),
+    Cause("cornell-sample", "mitsuba-*", "mesh without normals rendered smooth by Mitsuba",
+          "Mitsuba computes vertex normals for a mesh without them unless face_normals is set: the gold "
+          "box (8 shared vertices) rendered rounded.",
+          "face_normals written: 28.33 -> 30.39 dB (floor 32.01).",
+          fix="exporters/mitsuba/geometry.py shape: face_normals for a mesh without normals (done).",
+          when=all_of(output_lacks('name="face_normals"'), output_lacks('name="faceNormals"'), short_above(1.0))),
 ]
 
 

@@ -284,7 +284,7 @@ def _mitsuba_fixed_copy(path, tmp, resolver):
 def _work_mitsuba(job):
     import mitsuba as mi
     mi.set_variant("scalar_rgb")
-    resolver = mi.Thread.thread().file_resolver()
+    resolver = mi.file_resolver() if hasattr(mi, "file_resolver") else mi.Thread.thread().file_resolver()
     for p in job["search_paths"]:
         resolver.append(p)
     mi.register_integrator("path_guiding_integrator", _mitsuba_path_alias(mi))

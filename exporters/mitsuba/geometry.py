@@ -98,6 +98,16 @@ class GeometryMixin:
             return bool(m.children) and all(self._reflective(c, depth + 1) for c in m.children)
         return False
 
+    @staticmethod
+    def _mitsuba_smooth(s) -> bool:
+        """A Mitsuba source mesh read without normals and without face_normals: Mitsuba itself
+        shaded it with its computed vertex normals, so it is written as it was (no face_normals)."""
+        src = s.source
+        if src is None or not src.format.startswith("mitsuba"):
+            return False
+        fn = src.params.get("face_normals")
+        return not (fn is not None and fn.value)
+
     def shape(self, ob) -> E | None:
         o = self.out
         if ob.instance_of:
@@ -126,8 +136,10 @@ class GeometryMixin:
                     self.warned_srgb = True
                     self.warn("unsupported-feature", "vertex-coloured PLY shapes carry srgb=false (0.6 would "
                               "sRGB-decode the linear colours); mitsuba 3's 0.x upgrade rejects that parameter")
-            if self.scene.meshes[s.mesh].normals is None and s.source is not None and \
-                    s.source.params.get("face_normals") and s.source.params["face_normals"].value:
+            if self.scene.meshes[s.mesh].normals is None and not self._mitsuba_smooth(s):
+                # canonical: no normals = shaded with the face normal (pbrt, LuxCore, Blender flat);
+                # Mitsuba computes smooth vertex normals for a mesh without them unless told
+                # (the sample's gold box rendered rounded: cornell-sample 28.33 dB, floor 32.01)
                 e.add(o.boolean("face_normals", True))
         elif s.kind == "sphere":
             e = o.obj("shape", "sphere")
