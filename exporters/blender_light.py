@@ -2,7 +2,9 @@
 
 Units (formulas.lights): point/spot I = P / (4 pi) W/sr; sun E = strength W/m^2;
 area L = P / (pi A) W/(m^2 sr), exported as an emitting rectangle or disk
-(the formats' area lights are shapes), facing the light's -Z.
+(the formats' area lights are shapes), facing the light's -Z; a point light of radius r with
+soft falloff off is a uniform sphere, L = P / (4 pi^2 r^2), exported as an emitting sphere
+(``sphere_emitter``: the builder's sphere lights give their canonical sphere back).
 """
 from __future__ import annotations
 
