@@ -1153,6 +1153,72 @@ CAUSES: list = [
           "face_normals written: 28.33 -> 30.39 dB (floor 32.01).",
           fix="exporters/mitsuba/geometry.py shape: face_normals for a mesh without normals (done).",
           when=all_of(output_lacks('name="face_normals"'), output_lacks('name="faceNormals"'), short_above(1.0))),
+
+    # pbrt-src-rows helper (session 4): the pbrt-v3 sources after rs_pbrt got the asked spp
+    # (floors 37.66 and 32.01). bench/render.py render_file of the written file, 128 px, 64 spp, seeds
+    # 2 / 3, LuxCore threads=1; "noise alone predicts": 8-bit MSE of the target's seed pair / 2 + the
+    # source's (reference/noise) pair / 2, as the lux-rows entries compute it; renders in /tmp/pbrt-src-rows
+    Cause("cornell-box (pbrt-v3)", "luxrender", "pixel filter: ParseLXS renders LuxRender's triangle as Blackman-Harris 1.5",
+          "the .lxs keeps the source's `PixelFilter \"triangle\"` of radius 1 (LuxRender 1.x has a triangle "
+          "filter); pyluxcore's ParseLXS turns it into `film.filter.type BLACKMANHARRIS` with no width, so "
+          "LuxCore filters with its default width 1.5: a softer image than rs_pbrt's triangle.",
+          "the .lxs as written: 34.58 / 34.58 dB aligned (noise alone predicts 35.44), mean x0.999; with "
+          "`PixelFilter \"gaussian\" \"float xwidth\" [1] \"float ywidth\" [1]` (what the LuxCore writer "
+          "writes): 35.46 / 35.60 (predicted 35.72; the LuxCore row 35.44 / 35.64); and the LuxCore .cfg "
+          "with `film.filter.type = \"BLACKMANHARRIS\"` and no width renders 34.56 / 34.63: the 0.9 dB "
+          "is the filter, the rest LuxCore's noise (next entry).",
+          kind="renderer", partial=True,
+          fix="bench/lxs_fixups.py parse_lxs_fixed (harness, not the writer): when the .lxs PixelFilter is "
+              "\"triangle\", set film.filter.type GAUSSIAN with the .lxs radius (the LuxCore writer's "
+              "mapping) instead of ParseLXS's Blackman-Harris.",
+          when=all_of(output_has('PixelFilter "triangle"'), short_above(1.0),
+                      Signature("the harness keeps ParseLXS's filter for a triangle",
+                                lambda r: _lxs_fixups_lacks('"triangle"')))),
+    Cause("cornell-box (pbrt-v3)", "lux*", "LuxCore's own noise is above rs_pbrt's floor (triangle filter)",
+          "the converted render has the source's brightness (4x4 blocks x0.993-1.005 of the reference) and "
+          "its error is what LuxCore's sampling noise and rs_pbrt's give: rs_pbrt splats each sample over "
+          "the triangle's 2x2 pixels, which lowers its seed-to-seed noise (floor 37.66), LuxCore's seed "
+          "floor at equal spp is 34.44. The triangle written as LuxCore's Gaussian of radius 1 costs at "
+          "most 0.2 dB.",
+          "LuxCore .cfg: 35.44 / 35.64 dB aligned, LuxCore seed floor 34.44, noise alone predicts 35.76, "
+          "mean x0.998; at 512 spp (multithreaded) 39.44 dB from the 64-spp reference, against 39.66 "
+          "predicted by the two noises (40.67 for a noise-free render). .lxs with the filter as a Gaussian "
+          "(entry above): 35.46 / 35.60, floor 34.38, predicted 35.72.",
+          kind="renderer",
+          when=all_of(ratio_between(0.98, 1.02), short_above(1.0),
+                      output_matches(r'film\.filter\.width = 1\b|PixelFilter "[a-z]+" "float xwidth" \[1\]',
+                                     "a pixel filter of radius 1"))),
+    Cause("cornell-box (pbrt-v3)", "blender", "Cycles' own noise is above rs_pbrt's floor (triangle filter)",
+          "the Cycles render has the source's brightness (4x4 blocks x0.991-1.005) and its error is Cycles' "
+          "sampling noise (seed floor 33.85 against rs_pbrt's 37.66, whose triangle filter averages each "
+          "sample over neighbours); the triangle shown as a Gaussian (warned) costs nothing measurable.",
+          "the saved imported.blend rendered by Cycles at seeds 2 / 3: 35.25 / 35.23 dB, Cycles' seed-to-seed "
+          "33.85, noise alone predicts 35.35, mean x0.999.",
+          kind="renderer",
+          when=all_of(ratio_between(0.98, 1.02), warned("triangle filter shown as a Gaussian"), short_above(1.0))),
+    Cause("cornell-sample", "luxrender", "glass sphere faceted: the harness's sphere mesh has no normals",
+          "the .lxs keeps `Shape \"sphere\"` (LuxRender's smooth sphere); ParseLXS gives it no geometry, so "
+          "bench/lxs_fixups.py (fix-up 3) replaces it by a 24x48 UV-sphere trianglemesh without normals: "
+          "a faceted glass ball, whose refraction differs from the smooth one (the sphere x0.98/0.97/0.97 "
+          "of the reference). The gold's fresnelcolor (warned) is not the cause (ruled out below).",
+          "the .lxs as written: 30.91 / 30.92 dB aligned (noise alone predicts 31.60); with the same 24x48 "
+          "mesh given `\"normal N\"` = P / r: 31.30 / 31.36 (predicted 31.44; sphere x0.996/0.992/0.996), "
+          "64x128 with normals 31.26 / 31.35: the rest is LuxCore's noise (floor 30.93 against rs_pbrt's "
+          "32.01; the LuxCore row, which writes its own smooth sphere, is 31.30 / 31.32).",
+          kind="renderer", partial=True,
+          fix="bench/lxs_fixups.py rewrite / _sphere_mesh (harness, not the writer): give the tessellated "
+              "sphere its normals (`\"normal N\"` = P / radius).",
+          when=all_of(output_has('Shape "sphere"'), short_above(0.8),
+                      Signature("the harness's sphere mesh has no normals", lambda r: _lxs_sphere_unsmoothed()))),
+    Cause("cornell-sample", "lux*", "LuxCore's own noise is above rs_pbrt's floor",
+          "the converted render has the source's brightness and its error is what LuxCore's sampling noise "
+          "and rs_pbrt's give.",
+          "LuxCore .cfg: 31.30 / 31.32 dB aligned, LuxCore seed floor 30.83 (rs_pbrt 32.01), noise alone "
+          "predicts 31.38, mean x1.002; at 512 spp 34.38 dB from the 64-spp reference, predicted 34.36. "
+          ".lxs with a smooth sphere (entry above): 31.30 / 31.36, floor 30.93, predicted 31.44.",
+          kind="renderer",
+          when=all_of(ratio_between(0.98, 1.02), short_above(0.5), output_matches(
+              r'film\.filter\.type = "BOX"|PixelFilter "box"', "the source's box filter"))),
 ]
 
 
@@ -1303,6 +1369,12 @@ RULED_OUT: list = [
              "other lights' shadow rays pass it): the imported.blend with a black diffuse sphere of 0.99 r "
              "inside each light renders 30.93 / 31.07 dB at seeds 0 / 1 (30.92 / 31.05 without), 32.82 at "
              "512 spp (32.80), the mean x1.011 -> x1.000"),
+    # pbrt-src-rows helper (session 4)
+    RuledOut("cornell-sample", "luxrender",
+             "the gold's eta/k written as a fresnelcolor (warned): the LuxCore .cfg with the gold's n/k "
+             "replaced by the .lxs's `fresnelcolor` kr renders 31.29 / 31.30 dB aligned against 31.30 / 31.32 "
+             "(128 px, 64 spp, seeds 2 / 3, threads=1); the box is x0.90/0.90/0.88 of rs_pbrt's instead of "
+             "x0.92/1.00/0.93, too small an area to move the PSNR"),
 ]
 
 
@@ -1331,3 +1403,31 @@ def _sky_pfm_ground_black(row) -> bool:
     img = np.frombuffer(head[3], dtype="<f4" if float(head[2]) < 0 else ">f4", count=w * h * nc)
     bottom_first = img.reshape(h, w * nc)
     return bool(np.all(bottom_first[: h // 2] == 0)) and bool(np.any(bottom_first[h // 2:] > 0))
+
+
+# pbrt-src-rows helper (session 4): signatures on the harness's ParseLXS fix-ups (bench/lxs_fixups.py,
+# read as text beside this file, not imported: it needs pyluxcore), looked up when a row is tested
+def _lxs_fixups_text():
+    try:
+        with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "lxs_fixups.py"),
+                  encoding="utf-8") as f:
+            return f.read()
+    except OSError:
+        return None
+
+
+def _lxs_fixups_lacks(text) -> bool:
+    """bench/lxs_fixups.py exists and does not contain ``text``."""
+    src = _lxs_fixups_text()
+    return src is not None and text not in src
+
+
+def _lxs_sphere_unsmoothed() -> bool:
+    """The harness's sphere fix-up (``_sphere_mesh`` and its ``kind == "sphere"`` branch) writes no normals."""
+    import re
+    src = _lxs_fixups_text()
+    if src is None:
+        return False
+    body = re.search(r"def _sphere_mesh\(.*?\n(?=def )", src, re.S)
+    branch = re.search(r'if kind == "sphere":.*?continue', src, re.S)
+    return bool(body and branch) and "normal" not in body.group(0) + branch.group(0)
