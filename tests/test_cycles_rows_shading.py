@@ -89,9 +89,8 @@ def test_one_sided_emitter_samples_its_front_only(blender, tmp_path):
     src = tmp_path / "light.xml"
     src.write_text("""<scene version="3.0.0">
   <sensor type="perspective"><transform name="to_world"><lookat origin="0,0,5" target="0,0,0" up="0,1,0"/></transform></sensor>
-  <shape type="sphere"><float name="radius" value="0.5"/>
-    <emitter type="area"><rgb name="radiance" value="5, 5, 5"/></emitter></shape>
-</scene>""")
+  <shape type="rectangle"><emitter type="area"><rgb name="radiance" value="5, 5, 5"/></emitter></shape>
+</scene>""")     # a rectangle: an emitting sphere is now a Cycles sphere light, not a mesh
     _build(blender, src)
     em = [m for m in blender.data.materials if m.node_tree and
           any(n.bl_idname == "ShaderNodeEmission" for n in m.node_tree.nodes)]

@@ -82,28 +82,19 @@ def test_mitsubas_own_albedo_matches_kd(plugin, alpha):
 
 
 def test_killeroo_render_closer_to_pbrt(blender, tmp_path):
-    """killeroo-simple pbrt-v3 -> Mitsuba 3, against rs_pbrt's render of the source."""
-    from metrics import psnr_8bit
+    """killeroo-simple pbrt-v3 -> Mitsuba 3, against rs_pbrt's render of the source: pbrt-v3's
+    plastic is no coating (core/material_forms.py: a blend of a diffuse and a k = 0 conductor),
+    so the compensated roughplastic is not used for it; the kangaroos keep pbrt's brightness."""
     from render import render_file
     from pbr_bridge.core import pipeline
     src = scene_path("killeroo-simple", "pbrt-v3", "killeroo-simple.pbrt")
     out = tmp_path / "k.xml"
     rep = pipeline.convert(src, str(out), "mitsuba-3")
-    assert any("additive_to_coated_diffuse" in w.message for w in rep.warnings)
-    text = out.read_text()
-    # the uncompensated file: pbrt's Kd written as it is (the writer before this change)
-    raw = tmp_path / "raw.xml"
-    kds = iter(["0.4, 0.2, 0.2", "0.4, 0.5, 0.4"])
-    raw.write_text(re.sub(r'(name="diffuse_reflectance" value=")[^"]*', lambda m: m.group(1) + next(kds), text))
+    assert not any("additive_to_coated_diffuse" in w.message for w in rep.warnings)
+    assert 'type="blendbsdf"' in out.read_text() and 'type="roughplastic"' not in out.read_text()
     kw = dict(width=32, height=32, spp=16)
     ref = render_file(src, "rs_pbrt", **kw)
     after = render_file(str(out), "mitsuba", **kw)
-    before = render_file(str(raw), "mitsuba", **kw)
     mask = (np.maximum(after[..., 0], after[..., 1]) > after[..., 2] + 0.01) & (after.max(-1) < 1.5)
     assert mask.sum() > 20
-    ratio_before = before[mask].mean() / ref[mask].mean()
-    ratio_after = after[mask].mean() / ref[mask].mean()
-    print("killeroo mean ratio before/after", ratio_before, ratio_after,
-          "psnr", psnr_8bit(before, ref), psnr_8bit(after, ref))
-    assert ratio_before < 0.6 and 0.75 < ratio_after < 1.1, (ratio_before, ratio_after)
-    assert psnr_8bit(after, ref) > psnr_8bit(before, ref) + 2.0
+    assert 0.9 < after[mask].mean() / ref[mask].mean() < 1.1
