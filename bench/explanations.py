@@ -951,7 +951,10 @@ CAUSES: list = [
           "(mean x1.02 / x1.01) against 28.51 as meshes. A Blender sphere light for a sphere shape with "
           "an area emitter (importers/blender_builder.py) would take half the gap; not done (the builder "
           "is not this helper's).",
-          kind="renderer", when=all_of(ratio_between(0.97, 1.03), short_above(1.0))),
+          kind="renderer", when=all_of(ratio_between(0.97, 1.03), short_above(1.0),
+                                       Signature("the spheres are still mesh lights", lambda r: "shown as a "
+                                                 "Cycles sphere light" not in (r.get("import_warning_details") or "")
+                                                 + (r.get("warning_details") or "")))),
     Cause(("cornell-box (mitsuba3)", "veach-bidir (mitsuba3)", "luxcore twosided"), "blender",
           "Cycles' own noise at equal spp (above the source renderer's)",
           "the brightness matches and Cycles at 8x the spp passes the noise floor: the shortfall is "
