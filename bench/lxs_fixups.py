@@ -40,6 +40,9 @@ The defects (../shared/notes/RENDERERS.md, checked here on the lux1-* scenes) an
    16.6 dB): replaced in the flattened copy by the ``trianglemesh`` LuxRender 1.x computes
    (shapes/loopsubdiv.cpp applies pbrt's rules and limit push: formulas.subdivision, pbrt
    scheme, with its limit normals as ``N``).
+15. A ``triangle`` PixelFilter comes out as LuxCore's default Blackman-Harris 1.5 (LuxCore has no
+   triangle): set to GAUSSIAN of the .lxs radius, as the LuxCore writer substitutes it.
+The spheres of fix-up 3 carry their analytic normals (``N`` = P / radius), as LuxRender shades them.
 Not a defect but LuxRender 1.x semantics that ParseLXS keeps: an area light without
 ``"float power"``/``"float efficacy"`` is normalised to 100 W x 17 lm/W over its area
 (LuxRender's AreaLight: gain *= power * efficacy / (area * pi * Y(L)) when both are > 0).
@@ -102,6 +105,8 @@ def _params(args):
     return {decl.split()[-1]: vals for decl, vals in params.items()}
 
 
+_TRIANGLE_FILTER = re.compile(r'PixelFilter\s+"triangle"((?:\s+"[^"]*"\s*(?:\[[^\]]*\]|[-+.\deE]+))*)')
+
 def _num(params, name, default):
     v = params.get(name)
     return float(v[0]) if v else default
@@ -133,10 +138,13 @@ def _disk_mesh(radius, height, inner, n=64):
     return pts, tris
 
 
-def _mesh_statement(pts, tris):
+def _mesh_statement(pts, tris, normals=None):
+    """A ``trianglemesh``; a tessellated sphere gets its analytic normals (P / radius), as
+    LuxRender 1.x shades its sphere (faceted without them: cornell-sample 30.91 -> 31.30 dB)."""
     fmt = lambda a: " ".join(f"{x:.7g}" for x in np.asarray(a).ravel())  # noqa: E731
-    return ["Shape", '"trianglemesh"', '"integer indices"', "[", fmt(tris), "]",
-            '"point P"', "[", fmt(pts), "]"]
+    out = ["Shape", '"trianglemesh"', '"integer indices"', "[", fmt(tris), "]",
+           '"point P"', "[", fmt(pts), "]"]
+    return out + (['"normal N"', "[", fmt(normals), "]"] if normals is not None else [])
 
 
 def _loop_subdivided(p):
@@ -243,7 +251,8 @@ def rewrite(path):
             kind = args[0].strip('"') if args else ""
             p = _params(args[1:])
             if kind == "sphere":
-                out += _mesh_statement(*_sphere_mesh(_num(p, "radius", 1.0)))
+                pts, tris = _sphere_mesh(_num(p, "radius", 1.0))
+                out += _mesh_statement(pts, tris, normals=pts / max(_num(p, "radius", 1.0), 1e-30))
                 continue
             if kind == "disk":
                 out += _mesh_statement(*_disk_mesh(_num(p, "radius", 1.0), _num(p, "height", 0.0),
@@ -395,6 +404,18 @@ def parse_lxs_fixed(pyluxcore, path):
     for key in ("film.filter.xwidth", "film.filter.ywidth"):
         if cfg.IsDefined(key):
             cfg.Set(pyluxcore.Property(key, [2.0 * float(cfg.Get(key).GetFloat())]))
+    tri = _TRIANGLE_FILTER.search(text)
+    if tri:
+        # 15: LuxRender 1.x's triangle filter comes out as LuxCore's default Blackman-Harris 1.5
+        # (softer: cornell-box (pbrt-v3) 34.58 dB, 35.46 as a Gaussian); LuxCore has no triangle,
+        # so the harness renders it as the LuxCore writer writes one (GAUSSIAN of the same radius)
+        widths = dict(_params(_TOKEN.findall(tri.group(1))))
+        for axis in ("x", "y"):
+            w = widths.get(f"{axis}width")
+            r = float(w[0]) if w else 2.0           # LuxRender 1.x triangle default radius 2
+            cfg.Set(pyluxcore.Property(f"film.filter.{axis}width", [r]))
+        cfg.Set(pyluxcore.Property("film.filter.type", ["GAUSSIAN"]))
+        cfg.Set(pyluxcore.Property("film.filter.gaussian.alpha", [2.0]))   # what ParseLXS gives a gaussian
 
     fixed = pyluxcore.Properties()
     meshes = {}

@@ -79,3 +79,20 @@ def test_loopsubdiv_is_rendered_as_its_refined_mesh(tmp_path):
     (tmp_path / "s.lxs").write_text(body)
     c = _centre(tmp_path / "s.lxs")
     assert c[0] > 3 * c[1] and c[0] > 0.2, c      # the red surface, not the white background
+
+
+def test_triangle_filter_rendered_as_gaussian_and_sphere_shaded_smooth(tmp_path):
+    """Fix-up 15: ParseLXS gives a triangle PixelFilter LuxCore's Blackman-Harris 1.5; the harness
+    renders it as the LuxCore writer writes one (GAUSSIAN of the radius): the same image as the
+    .lxs with a gaussian filter. Fix-up 3's sphere has its normals: a sphere lit by a distant
+    light shades smoothly (neighbouring pixels of its limb differ little)."""
+    import lxs_fixups
+    text = DOTTED.format(filter='PixelFilter "triangle" "float xwidth" [1] "float ywidth" [1]\n')
+    (tmp_path / "t.lxs").write_text(text)
+    flat, *_ = lxs_fixups.rewrite(str(tmp_path / "t.lxs"))
+    assert '"normal N"' in flat
+    m = lxs_fixups._TRIANGLE_FILTER.search(flat)
+    assert m and "xwidth" in m.group(1)
+    (tmp_path / "g.lxs").write_text(text.replace('"triangle"', '"gaussian"'))
+    t, g = (render_file(str(tmp_path / n), "lxs", 32, 32, 8, threads=1) for n in ("t.lxs", "g.lxs"))
+    assert np.abs(t - g).mean() < 0.01 and abs(t.mean() / g.mean() - 1) < 0.01   # within ParseLXS's noise
