@@ -35,8 +35,32 @@ def _luxcore_chain(shape):
     rec = shape.source
     if rec is None or rec.format != "luxcore" or rec.directive != "scene.shapes" or "@name" not in rec.params:
         return None
-    from ..exporters.luxcore.writer import modifier_chain
     return modifier_chain(rec)
+
+
+def modifier_chain(rec):
+    """A LuxCore shape-modifier record (importers.luxcore.reader.modifier_record; canonical data,
+    read here and by the LuxCore writer) -> [(name, type, {key: Param})]
+    from the one applied first to ``rec``'s own; None when the record has no chain data."""
+    if "@name" not in rec.params:
+        return None
+    top = rec.params["@name"].value[0]
+    entries = {top: [rec.type, {k: v for k, v in rec.params.items() if not k.startswith("@")}]}
+    for k, v in rec.params.items():
+        if k.startswith("@") and "." in k:
+            name, sub = k[1:].split(".", 1)
+            e = entries.setdefault(name, ["", {}])
+            if sub == "type":
+                e[0] = v.value[0]
+            else:
+                e[1][sub] = v
+    chain, name, seen = [], top, set()
+    while name in entries and name not in seen:
+        seen.add(name)
+        chain.append((name, *entries[name]))
+        src = entries[name][1].get("source")
+        name = src.value[0] if src is not None and src.value else None
+    return chain[::-1]
 
 
 def _param_value(prm, default):

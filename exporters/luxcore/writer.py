@@ -14,6 +14,7 @@ import numpy as np
 
 from ...core.assets import Assets
 from ...core import up_axis
+from ...core.shape_modifiers import modifier_chain
 from ...core.formulas import camera as cam_f
 from ...core.formulas import frames, pathdepth
 from ...core.scene import FILTER_RADIUS, Material, TextureRef
@@ -405,30 +406,6 @@ def _objects(sink, scene, out_dir, stem, options, report, written):
             for k, prm in o.source.params.items():
                 sink.raw(p + k, prm)
     return variants
-
-
-def modifier_chain(rec):
-    """A modifier record (importers.luxcore.reader.modifier_record) -> [(name, type, {key: Param})]
-    from the one applied first to ``rec``'s own; None when the record has no chain data."""
-    if "@name" not in rec.params:
-        return None
-    top = rec.params["@name"].value[0]
-    entries = {top: [rec.type, {k: v for k, v in rec.params.items() if not k.startswith("@")}]}
-    for k, v in rec.params.items():
-        if k.startswith("@") and "." in k:
-            name, sub = k[1:].split(".", 1)
-            e = entries.setdefault(name, ["", {}])
-            if sub == "type":
-                e[0] = v.value[0]
-            else:
-                e[1][sub] = v
-    chain, name, seen = [], top, set()
-    while name in entries and name not in seen:
-        seen.add(name)
-        chain.append((name, *entries[name]))
-        src = entries[name][1].get("source")
-        name = src.value[0] if src is not None and src.value else None
-    return chain[::-1]
 
 
 def _modifiers(sink, rec, base_shape, written, report, obj_name):
