@@ -23,7 +23,7 @@ from pbr_bridge.core import pipeline
 from pbr_bridge.core.formulas import cycles
 from pbr_bridge.core.report import Report
 
-from conftest import ROOT, quad_ply
+from conftest import ROOT, luxcore_channel_card
 
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 import render  # noqa: E402
@@ -190,8 +190,6 @@ def test_grey_coat_keeps_the_principled_coat(blender, tmp_path):
     assert not _nodes(blender, "green", "ShaderNodeBsdfMetallic")
 
 
-QUAD = quad_ply(5, "xz")
-
 
 @pytest.mark.parametrize("channel", ["alpha", "green", "colored_mean"])
 def test_image_channel_renders_what_luxcore_reads(blender, tmp_path, channel):
@@ -199,22 +197,9 @@ def test_image_channel_renders_what_luxcore_reads(blender, tmp_path, channel):
     a constant white light renders kd in Cycles: the value LuxCore reads (formulas.textures.
     select_image_channel, measured with pyluxcore; alpha raw, colour decoded as v^2.2).  Before:
     alpha gave the colour's luminance, and green (64/255) decoded by sRGB was 0.051, not 0.048."""
-    from pbr_bridge.core import png
     from pbr_bridge.core.formulas import textures as texf
-    img = np.zeros((8, 8, 4), np.uint8)
-    img[..., :3] = [255, 64, 128]
-    img[..., 3] = 128
-    png.write_png(str(tmp_path / "a.png"), img)
-    (tmp_path / "q.ply").write_text(QUAD)
-    (tmp_path / "s.scn").write_text(
-        "scene.camera.lookat = 0 -3 0 0 0 0\nscene.camera.up = 0 0 1\n"
-        f"scene.textures.t.type = imagemap\nscene.textures.t.file = a.png\n"
-        f"scene.textures.t.channel = {channel}\nscene.textures.t.gamma = 2.2\n"
-        "scene.materials.m.type = matte\nscene.materials.m.kd = t\n"
-        "scene.objects.q.ply = q.ply\nscene.objects.q.material = m\n"
-        "scene.lights.c.type = constantinfinite\nscene.lights.c.color = 1 1 1\n")
-    (tmp_path / "s.cfg").write_text("film.width = 16\nfilm.height = 16\nscene.file = s.scn\npath.maxdepth = 2\n")
-    _build(blender, tmp_path / "s.cfg")
+    cfg, img = luxcore_channel_card(str(tmp_path), channel)
+    _build(blender, cfg)
     blend = tmp_path / "s.blend"
     blender.ops.wm.save_as_mainfile(filepath=str(blend))
     im = render.render_file(str(blend), "cycles", 16, 16, 16, seed=0)

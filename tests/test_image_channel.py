@@ -7,19 +7,16 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT, quad_ply
+from conftest import CHANNEL_CARD_RGBA, ROOT, luxcore_channel_card
 
 from pbr_bridge.core import png
 from pbr_bridge.core.assets import Assets
 from pbr_bridge.core.formulas import textures as texf
 
-QUAD = quad_ply(5, "xz")
-
 
 def _rgba(tmp_path):
     img = np.zeros((8, 8, 4), np.uint8)
-    img[..., :3] = [255, 64, 128]
-    img[..., 3] = 128
+    img[...] = CHANNEL_CARD_RGBA
     p = str(tmp_path / "a.png")
     png.write_png(p, img)
     return p, img
@@ -29,17 +26,8 @@ def _rgba(tmp_path):
 def test_channel_values_are_what_luxcore_reads(tmp_path, channel):
     sys.path.insert(0, os.path.join(ROOT, "bench"))
     from render import render_file     # as tests/test_bench_render.py imports it
-    p, img = _rgba(tmp_path)
-    (tmp_path / "q.ply").write_text(QUAD)
-    (tmp_path / "s.scn").write_text(
-        "scene.camera.lookat = 0 -3 0 0 0 0\nscene.camera.up = 0 0 1\n"
-        f"scene.textures.t.type = imagemap\nscene.textures.t.file = a.png\n"
-        f"scene.textures.t.channel = {channel}\nscene.textures.t.gamma = 2.2\n"
-        "scene.materials.m.type = matte\nscene.materials.m.kd = t\n"
-        "scene.objects.q.ply = q.ply\nscene.objects.q.material = m\n"
-        "scene.lights.c.type = constantinfinite\nscene.lights.c.color = 1 1 1\n")
-    (tmp_path / "s.cfg").write_text("film.width = 16\nfilm.height = 16\nscene.file = s.scn\npath.maxdepth = 2\n")
-    im = render_file(str(tmp_path / "s.cfg"), "luxcore", width=16, height=16, spp=16, threads=1)
+    cfg, img = luxcore_channel_card(str(tmp_path), channel)
+    im = render_file(cfg, "luxcore", width=16, height=16, spp=16, threads=1)
     want = texf.select_image_channel(img / 255.0, channel, 2.2)[0, 0]
     assert im[4:12, 4:12].mean() == pytest.approx(want, rel=0.02, abs=2e-3)
 
