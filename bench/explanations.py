@@ -298,7 +298,7 @@ CAUSES: list = [
           "material names replaced by \"_\": cornell-box 11.67 -> 34.99 dB aligned (floor 36.39; "
           "doubleside alone 15.05, names alone 11.67), veach-bidir 7.72 -> 16.80 (floor 18.13).",
           fix="exporters/luxrender (in progress by the Lux work: names with \".\", twosided).",
-          when=output_has('"doubleside"')),
+          when=all_of(output_has('"doubleside"'), output_lacks('backnamed'))),
     # --- Mitsuba's unlimited path depth -------------------------------------------------------------
     Cause(("matpreview (mitsuba3)", "matpreview (mitsuba 0.5)", "mitsuba-cbox (mitsuba 0.5)"), "pbrt-v3",
           "path depth: Mitsuba's unlimited depth (-1) written as 0 bounces",
@@ -1149,7 +1149,18 @@ CAUSES: list = [
           "rs_pbrt's (halton, which Mitsuba 3 lacks, written as independent).",
           "128 px 64 spp: Mitsuba seeds 1 / 2 of the written file 29.44 dB apart (rs_pbrt's floor 32.01); "
           "each against the reference 30.72 / 30.39, mean x1.002.",
-          kind="renderer", when=all_of(output_has('name="face_normals"'), short_above(1.0))),
+          kind="renderer", when=all_of(output_matches(r'name="(face_normals|faceNormals)"', "face normals"),
+                                       short_above(1.0))),
+    Cause(("cornell-box (mitsuba3)", "veach-bidir (mitsuba3)"), "luxrender",
+          "LuxCore's own noise (ParseLXS renders with LuxCore)",
+          "the .lxs render has the source's brightness and its error is what LuxCore's sampling noise "
+          "predicts (the doubleside and dotted-name faults of these rows are fixed: the writer names "
+          "front and back, ParseLXS fix-ups 9 and 10).",
+          "128 px, 64 spp, threads=1, the written .lxs at seeds 2 / 3 against the reference (aligned): "
+          "cornell-box 34.98 / 34.81 dB, its LuxCore seed floor 34.35, noise alone predicts 35.25 (mean "
+          "x0.996; Mitsuba's floor 36.39); veach-bidir 16.64 / 16.79, seed floor 16.02, predicted 16.91 "
+          "(x0.97; floor 18.03).",
+          kind="renderer", when=all_of(output_has("backnamed"), short_above(1.0))),
     Cause("cornell-sample", "mitsuba-*", "mesh without normals rendered smooth by Mitsuba",
           "Mitsuba computes vertex normals for a mesh without them unless face_normals is set: the gold "
           "box (8 shared vertices) rendered rounded.",
