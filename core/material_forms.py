@@ -62,4 +62,17 @@ def additive_warning(mat, n, exact, target: str, lobes: str) -> str | None:
             + ("" if exact else "; Ks not grey or Kd + Ks > 1: its tint dropped, Kd clamped"))
 
 
-__all__ = ["pbrt3_additive", "additive_lobes", "additive_warning"]
+def additive_split(mat, target: str, lobes: str, warn) -> tuple:
+    """``(a, lambert, spec)`` of a pbrt-v3 plastic/uber canonical material for a writer or view
+    that shows it as a mix of its two lobes (:func:`pbrt3_additive`, :func:`additive_lobes`),
+    warning ``warn("approximated-material", message)`` as :func:`additive_warning` says."""
+    additive = pbrt3_additive(mat)
+    a, _, n, exact = additive
+    lambert, spec = additive_lobes(mat, additive)
+    msg = additive_warning(mat, n, exact, target, lobes)
+    if msg:
+        warn("approximated-material", msg)
+    return a, lambert, spec
+
+
+__all__ = ["pbrt3_additive", "additive_lobes", "additive_warning", "additive_split"]

@@ -108,13 +108,8 @@ class MetalNodes:
         GGX, the lobe's alpha) -- ``(1 - a) diffuse(kd') + a conductor(n, 0)``, exact for a grey Ks
         and Kd + Ks <= 1 (core.material_forms, formulas.fresnel.pbrt3_additive_as_mix).  The
         canonical coated_diffuse stays in the material's canonical_json for the walker."""
-        from ..core.material_forms import additive_lobes, additive_warning, pbrt3_additive
-        additive = pbrt3_additive(mat)
-        a, _, n, exact = additive
-        lambert, spec = additive_lobes(mat, additive)
-        msg = additive_warning(mat, n, exact, "Blender", "Diffuse and Metallic BSDF")
-        if msg:
-            self.report.warn("approximated-material", msg)
+        from ..core.material_forms import additive_split
+        a, lambert, spec = additive_split(mat, "Blender", "Diffuse and Metallic BSDF", self.report.warn)
         d = self.node("ShaderNodeBsdfDiffuse", x - X0, y)
         d.inputs["Color"].default_value = (*lambert.params["reflectance"], 1.0)
         self._normal(d, normal)

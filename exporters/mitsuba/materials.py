@@ -13,7 +13,7 @@ import numpy as np
 
 from ...core.formulas import fresnel
 from ...core.formulas import spectra
-from ...core.material_forms import additive_lobes, additive_warning, pbrt3_additive
+from ...core.material_forms import additive_split, pbrt3_additive
 from ...core.scene import MATERIAL_PARAMS, Spectrum, TextureRef
 from .xmlout import E, record_element
 
@@ -300,12 +300,7 @@ class MaterialWriter:
         fresnel.conductor_reflectance to 1e-6 at 0-80 deg, 1.0 from 42 deg).  As roughplastic
         (a coating, no total reflection, the diffuse raised by fresnel.additive_to_coated_diffuse)
         killeroo-simple's kangaroos rendered too dark at grazing half-angles."""
-        additive = pbrt3_additive(mat)
-        a, _, n, exact = additive
-        lambert, spec = additive_lobes(mat, additive)
-        msg = additive_warning(mat, n, exact, "Mitsuba blendbsdf", "diffuse and roughconductor")
-        if msg:
-            self.w.warn("approximated-material", msg)
+        a, lambert, spec = additive_split(mat, "Mitsuba blendbsdf", "diffuse and roughconductor", self.w.warn)
         if a == 0.0:
             return self.material(lambert, mid)
         e = self.out.obj("bsdf", "blendbsdf", mid)
