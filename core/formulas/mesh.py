@@ -93,6 +93,42 @@ def vertex_normals(positions, triangles) -> np.ndarray:
     return out
 
 
+def angle_weighted_vertex_normals(positions, triangles) -> np.ndarray:
+    """Vertex normals as Mitsuba computes them for a mesh file without normals (unless
+    ``face_normals``): the sum of the unit face normals of the faces around a vertex, each
+    weighted by the face's angle at that vertex (Thuermer and Wuethrich, "Computing vertex
+    normals from polygonal facets", JGT 1998), unit length; a vertex no face uses gets (1, 0, 0).
+    Measured against mitsuba 3.9.1 (``mi.traverse(shape)['vertex_normals']`` of the docs scenes'
+    bunny.ply, 35947 vertices, 1113 unused): median difference 1.5e-8, the unused ones (1, 0, 0);
+    where a vertex's faces cancel exactly (pairs of one triangle in both windings: 6 vertices of
+    bunny_lowres.ply) the sum is 0 here, (1, 0, 0), and float32 residue in Mitsuba.
+    Domain: finite positions; degenerate faces add nothing.  Error: float64 rounding (Mitsuba
+    computes in float32, ~1e-7)."""
+    p = np.asarray(positions, dtype=np.float64)
+    t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    corners = p[t]                                            # (T, 3 corners, 3)
+    fn = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    ln = np.linalg.norm(fn, axis=1, keepdims=True)
+    unit = np.divide(fn, ln, out=np.zeros_like(fn), where=ln > 0)
+    n = np.zeros_like(p)
+    for c in range(3):
+        e1 = corners[:, (c + 1) % 3] - corners[:, c]
+        e2 = corners[:, (c + 2) % 3] - corners[:, c]
+        l1 = np.linalg.norm(e1, axis=1)
+        l2 = np.linalg.norm(e2, axis=1)
+        cos = np.einsum("ij,ij->i", e1, e2) / np.maximum(l1 * l2, 1e-300)
+        w = np.arccos(np.clip(cos, -1.0, 1.0))
+        for axis in range(3):
+            n[:, axis] += np.bincount(t[:, c], weights=unit[:, axis] * w, minlength=len(p))
+    ln = np.linalg.norm(n, axis=1, keepdims=True)
+    used = np.zeros(len(p), bool)
+    used[t.ravel()] = True
+    out = np.tile([1.0, 0.0, 0.0], (len(p), 1))
+    ok = used & (ln[:, 0] > 0)
+    out[ok] = n[ok] / ln[ok]
+    return out
+
+
 #: Names of the clean-up counts (each non-zero count is one ``degenerate-geometry`` warning).
 CLEANUP_COUNTS = {
     "out_of_range_indices": "triangles referencing a vertex index outside the vertex list (dropped)",

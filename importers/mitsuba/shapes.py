@@ -19,6 +19,7 @@ import numpy as np
 from ...core import obj as objfile
 from ...core import ply, serialized
 from ...core.formulas import frames
+from ...core.formulas import mesh as meshf
 from ...core.formulas import textures as texf
 from ...core.report import ConversionError
 from ...core.scene import InstanceGroup, Light, Object, Shape
@@ -88,6 +89,12 @@ def _mesh(obj, ctx, t: str) -> str:
         raise
     if face_normals:
         mesh.normals = None
+    elif mesh.normals is None and len(mesh.indices):
+        # Mitsuba shades a mesh file without normals with computed vertex normals (the canonical
+        # None is face-normal shading): the bunny of the docs scenes rendered faceted elsewhere
+        tris, _ = meshf.triangulate(mesh.indices, mesh.face_sizes)
+        mesh.normals = meshf.angle_weighted_vertex_normals(mesh.positions, tris).astype(
+            np.asarray(mesh.positions).dtype)
     mesh.filename = path
     mesh.source = obj.record()
     name = ctx.scene.add_mesh(mesh)
