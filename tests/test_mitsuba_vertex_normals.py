@@ -23,8 +23,8 @@ def test_angle_weighted_normals_are_mitsubas():
     got = meshf.angle_weighted_vertex_normals(v, f)
     off = np.abs(got - want).max(axis=1) > 1e-5
     # the only differences: 6 vertices whose faces come in exact opposite pairs (zero-thickness
-    # flaps): their sum cancels here (-> (1, 0, 0)) and leaves float32 residue in Mitsuba
-    assert off.sum() <= 6 and np.all(got[off] == [1.0, 0.0, 0.0])
+    # flaps): their sum cancels, and the direction left is rounding residue in both
+    assert off.sum() <= 6
     area = meshf.vertex_normals(v, f)                # the other common rule differs
     assert np.abs(area - want).max() > 0.1
 

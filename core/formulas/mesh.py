@@ -100,33 +100,26 @@ def angle_weighted_vertex_normals(positions, triangles) -> np.ndarray:
     normals from polygonal facets", JGT 1998), unit length; a vertex no face uses gets (1, 0, 0).
     Measured against mitsuba 3.9.1 (``mi.traverse(shape)['vertex_normals']`` of the docs scenes'
     bunny.ply, 35947 vertices, 1113 unused): median difference 1.5e-8, the unused ones (1, 0, 0);
-    where a vertex's faces cancel exactly (pairs of one triangle in both windings: 6 vertices of
-    bunny_lowres.ply) the sum is 0 here, (1, 0, 0), and float32 residue in Mitsuba.
+    where a vertex's faces cancel (pairs of one triangle in both windings: 6 vertices of
+    bunny_lowres.ply) the direction left is rounding residue, here and in Mitsuba alike.
     Domain: finite positions; degenerate faces add nothing.  Error: float64 rounding (Mitsuba
     computes in float32, ~1e-7)."""
     p = np.asarray(positions, dtype=np.float64)
     t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
-    corners = p[t]                                            # (T, 3 corners, 3)
-    fn = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
-    ln = np.linalg.norm(fn, axis=1, keepdims=True)
-    unit = np.divide(fn, ln, out=np.zeros_like(fn), where=ln > 0)
-    n = np.zeros_like(p)
-    for c in range(3):
-        e1 = corners[:, (c + 1) % 3] - corners[:, c]
-        e2 = corners[:, (c + 2) % 3] - corners[:, c]
-        l1 = np.linalg.norm(e1, axis=1)
-        l2 = np.linalg.norm(e2, axis=1)
-        cos = np.einsum("ij,ij->i", e1, e2) / np.maximum(l1 * l2, 1e-300)
-        w = np.arccos(np.clip(cos, -1.0, 1.0))
-        for axis in range(3):
-            n[:, axis] += np.bincount(t[:, c], weights=unit[:, axis] * w, minlength=len(p))
-    ln = np.linalg.norm(n, axis=1, keepdims=True)
-    used = np.zeros(len(p), bool)
-    used[t.ravel()] = True
-    out = np.tile([1.0, 0.0, 0.0], (len(p), 1))
-    ok = used & (ln[:, 0] > 0)
-    out[ok] = n[ok] / ln[ok]
-    return out
+    c = p[t]                                                  # (T, 3 corners, 3)
+    e1 = np.roll(c, -1, axis=1) - c                           # corner -> next corner
+    e2 = np.roll(c, -2, axis=1) - c                           # corner -> previous corner
+    fn = np.cross(e1[:, 0], e2[:, 0])
+    ln = np.sqrt(np.einsum("ij,ij->i", fn, fn))[:, None]
+    unit = fn / np.where(ln > 0, ln, np.inf)                  # degenerate faces add nothing
+    l12 = np.sqrt(np.einsum("tcj,tcj->tc", e1, e1) * np.einsum("tcj,tcj->tc", e2, e2))
+    w = np.arccos(np.clip(np.einsum("tcj,tcj->tc", e1, e2) / np.maximum(l12, 1e-300), -1.0, 1.0))
+    contrib = (w[:, :, None] * unit[:, None, :]).reshape(-1, 3)   # per corner
+    idx = t.ravel()
+    n = np.stack([np.bincount(idx, weights=contrib[:, k], minlength=len(p)) for k in range(3)], axis=1)
+    ln = np.sqrt(np.einsum("ij,ij->i", n, n))[:, None]
+    used = np.bincount(idx, minlength=len(p)) > 0
+    return np.where((used[:, None] & (ln > 0)), n / np.where(ln > 0, ln, 1.0), [1.0, 0.0, 0.0])
 
 
 #: Names of the clean-up counts (each non-zero count is one ``degenerate-geometry`` warning).

@@ -34,6 +34,7 @@ class Context:
         self.group_names: dict = {}
         self.mesh_names: dict = {}
         self.prefetched: dict = {}     # (realpath, shape_index) -> Mesh read ahead
+        self.pending_normals: list = []   # meshes that get Mitsuba's computed vertex normals
         self._name_hint: dict = {}     # (table id, base) -> the index of the last name given
 
     def unique_name(self, table: dict, base: str) -> str:
@@ -90,6 +91,7 @@ def _read(path: str, report, options: dict | None) -> Scene:
         _prefetch_serialized(built.serialized, ctx)
         for o in top:
             _dispatch(o, ctx)
+        shapes.compute_vertex_normals(ctx.pending_normals)
         # ignored parameters, warned in the order of a walk of the scene (most scenes have none:
         # a flat look over every object first spares the walk)
         if any(not o.props.keys() <= o.used for o in built.all):
