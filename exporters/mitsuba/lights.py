@@ -16,7 +16,7 @@ import numpy as np
 from ...core.formulas import envmap as envf
 from ...core.formulas import frames
 from ...core.formulas import sky as skyf
-from ...core.formulas import spectra
+from ..sky_world import sky_colour, sun_of_sky_world
 from ...core.scene import TextureRef
 from ...importers.pbrt.envimage import linearised_copy, write_exr
 from .xmlout import E, num, record_element
@@ -151,16 +151,6 @@ class LightsMixin:
                                         f"{gamma:g}: written linearised (x^{gamma:g}) as {rel} (no gamma parameter)")
         return rel
 
-    def _sky_rgb(self, value, what: str) -> np.ndarray:
-        """A sky or sun colour as linear RGB by the rule every writer uses (spectra.to_rgb,
-        emission: a float is grey, a spectrum its colour, as the pbrt writer's sky); a texture
-        has no constant colour: white, warned."""
-        try:
-            return np.asarray(spectra.to_rgb(value, "emission"), dtype=np.float64)
-        except (TypeError, KeyError):
-            self.warn("approximated-light", f"{what} that is not a constant colour taken as white")
-            return np.ones(3)
-
     def _lux_sky_envmap(self, w, root):
         """A LuxCore/LuxRender sky for Mitsuba 3 and 0.6 as an ``envmap`` of the image the pbrt
         writer bakes (formulas.sky.sky_world_latlong: Preetham in LuxCore sky2's measured units,
@@ -174,7 +164,7 @@ class LightsMixin:
         sun, up, zenith_deg = skyf.sun_and_zenith(p.get("sun_direction"), w.matrix)
         turbidity = float(p.get("turbidity", 2.2))
         height = int(self.options.get("envmap_resolution") or 256)
-        img = skyf.sky_world_latlong(height, sun, up, turbidity, self._sky_rgb(w.color, "sky colour"),
+        img = skyf.sky_world_latlong(height, sun, up, turbidity, sky_colour(w.color, self.warn, "sky colour"),
                                      float(w.scale), True)
         rel = "textures/sky_preetham_latlong." + ("pfm" if self.v3 else "exr")
         path = os.path.join(self.dir, *rel.split("/"))
@@ -197,9 +187,7 @@ class LightsMixin:
             # Mitsuba takes one environment emitter (3 rejects a sunsky beside the envmap; 0.6's
             # sun plugin is its own model): the sun as a directional light of LuxCore's measured
             # sun irradiance, as for pbrt
-            sun_t = float(p.get("sun_turbidity", turbidity))
-            sc = self._sky_rgb(p.get("sun_color", 1.0), "sun colour")
-            irr = skyf.sun_irradiance(sc, float(w.scale) * float(p.get("sun_gain", 1.0)), sun_t, zenith_deg)
+            irr, sun_t = sun_of_sky_world(w, turbidity, zenith_deg, self.warn)
             sun_e = o.obj("emitter", "directional")
             d = -np.asarray(frames.point_from_blender(sun, "mitsuba"), dtype=np.float64)
             sun_e.add(E("vector", {"name": "direction", "x": num(d[0]), "y": num(d[1]), "z": num(d[2])}))

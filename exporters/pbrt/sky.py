@@ -15,19 +15,12 @@ import os
 
 import numpy as np
 
-from ...core.formulas import envmap, frames, spectra
+from ...core.formulas import envmap, frames
 from ...core.formulas import sky as skyf
+from ..sky_world import sky_colour, sun_of_sky_world
 from .emit import ParamList, nums
 
 FMT = "pbrt"
-
-
-def _rgb(v) -> np.ndarray:
-    if isinstance(v, (int, float)):
-        return np.full(3, float(v))
-    if isinstance(v, tuple) and len(v) == 3 and all(isinstance(x, (int, float)) for x in v):
-        return np.asarray(v, dtype=np.float64)
-    return np.asarray(spectra.to_rgb(v, "emission"), dtype=np.float64)
 
 
 def _source(wd) -> str:
@@ -42,14 +35,12 @@ def write_sky_world(w, wd) -> None:
     src = _source(wd)
     lux = src.startswith("lux")
     if wd.kind == "sun_sky":
-        _sun(w, wd, sun, zenith_deg, float(p.get("sun_turbidity", turbidity)), lux)
+        _sun(w, wd, sun, zenith_deg, turbidity, lux)
     _sky(w, wd, sun, up, zenith_deg, turbidity, lux)
 
 
-def _sun(w, wd, sun, zenith_deg, turbidity, lux):
-    p = wd.params
-    k = float(wd.scale) * float(p.get("sun_gain", 1.0))
-    e = skyf.sun_irradiance(_rgb(p.get("sun_color", 1.0)), k, turbidity, zenith_deg)
+def _sun(w, wd, sun, zenith_deg, sky_turbidity, lux):
+    e, turbidity = sun_of_sky_world(wd, sky_turbidity, zenith_deg, w.warn)
     how = ("its irradiance is LuxCore's measured sun at this turbidity and angle "
            f"(formulas.sky.luxcore_sun_irradiance, T={turbidity:g}, zenith {zenith_deg:.1f} deg)")
     if not lux:
@@ -70,7 +61,8 @@ def _sky(w, wd, sun, up, zenith_deg, turbidity, lux):
     height = int(res or 256)
     # LuxCore sky2 (and an .lxs sky, which LuxCore renders as sky2) lights the lower hemisphere
     # with the horizon's sky (formulas.sky.sky_world_latlong)
-    img = skyf.sky_world_latlong(height, sun, up, turbidity, _rgb(wd.color), float(wd.scale), lux)
+    img = skyf.sky_world_latlong(height, sun, up, turbidity, sky_colour(wd.color, w.warn, "sky colour"),
+                                 float(wd.scale), lux)
     note = ""
     if lux:
         note = ("; scaled to LuxCore sky2's measured irradiance on a horizontal plane"
@@ -115,7 +107,8 @@ def sun_light_irradiance(w, light):
     _, _, zenith_deg = skyf.sun_and_zenith(m[:3, 2])     # the light travels along local -Z
     turbidity = float(light.params.get("turbidity", 2.2))
     if src.startswith("lux") and not isinstance(light.color, str):
-        e = skyf.sun_irradiance(_rgb(light.color), 1.0, turbidity, zenith_deg)
+        e = skyf.sun_irradiance(sky_colour(light.color, w.warn, f"sun light {light.name!r} colour"), 1.0,
+                                turbidity, zenith_deg)
         w.warn("approximated-light", f"sun light {light.name!r} written as a pbrt distant light (no disk); "
                                      "irradiance from LuxCore's measured sun (formulas.sky.luxcore_sun_irradiance, "
                                      f"T={turbidity:g}, zenith {zenith_deg:.1f} deg)")
