@@ -112,13 +112,15 @@ def preetham_sky_latlong(height: int, sun_direction, turbidity: float, up=(0.0, 
     """(height, 2 height, 3) float32 lat-long image of the Preetham sky in ``fmt``'s
     environment frame (``envmap.uv_to_direction``); ``sun_direction``/``up`` in that frame;
     ``below_horizon`` as ``preetham_sky_rgb``."""
+    return preetham_sky_rgb(_latlong_directions(height, fmt), sun_direction, turbidity, up,
+                            below_horizon).astype(np.float32)
+
+
+def _latlong_directions(height: int, fmt: str) -> np.ndarray:
+    """(height, 2 height, 3) unit directions of the texel centres of a lat-long image."""
     h = int(height)
-    w = 2 * h
-    u = (np.arange(w) + 0.5) / w
-    v = (np.arange(h) + 0.5) / h
-    uv = np.stack(np.meshgrid(u, v), axis=-1)
-    dirs = envmap.uv_to_direction(uv, fmt)
-    return preetham_sky_rgb(dirs, sun_direction, turbidity, up, below_horizon).astype(np.float32)
+    uv = np.stack(np.meshgrid((np.arange(2 * h) + 0.5) / (2 * h), (np.arange(h) + 0.5) / h), axis=-1)
+    return envmap.uv_to_direction(uv, fmt)
 
 
 LUXCORE_SUN_TURBIDITY = np.array([2.0, 3.0, 4.0, 6.0, 8.0, 10.0])
@@ -315,11 +317,8 @@ def sky_world_latlong(height: int, sun, up, turbidity: float, color_rgb, scale: 
     sun = np.asarray(sun, dtype=np.float64)
     up = np.asarray(up, dtype=np.float64)
     zenith_deg = math.degrees(math.acos(float(np.clip(sun @ up, -1.0, 1.0))))
-    img = preetham_sky_latlong(height, sun, turbidity, up,
-                               below_horizon="luxcore" if luxcore_units else "black").astype(np.float64)
+    dirs = _latlong_directions(height, "blender")
+    img = preetham_sky_rgb(dirs, sun, turbidity, up, below_horizon="luxcore" if luxcore_units else "black")
     if luxcore_units:
-        h = img.shape[0]
-        uv = np.stack(np.meshgrid((np.arange(2 * h) + 0.5) / (2 * h), (np.arange(h) + 0.5) / h), axis=-1)
-        below = envmap.uv_to_direction(uv, "blender") @ up < 0.0
-        img[below] *= np.asarray(luxcore_sky2_ground_scale(turbidity, zenith_deg))
+        img[dirs @ up < 0.0] *= np.asarray(luxcore_sky2_ground_scale(turbidity, zenith_deg))
     return (img * sky_tint(color_rgb, scale, turbidity, zenith_deg, luxcore_units)).astype(np.float32)
