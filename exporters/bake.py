@@ -111,36 +111,11 @@ class _Baker:
             return False        # spherical / cylindrical / planar 2D mappings are not baked
         return all(self.evaluable(v.name, seen + (name,)) for _, v in texture_refs(t.params))
 
-    def mapping3d(self, t: Texture) -> tuple:
-        """(space, matrix) of a 3D texture: space "global" / "local" / "uv"; matrix maps a point of
-        the source renderer's frame (its world, the object's local frame, or (u, v, 0)) to texture
-        space.  Read from ``Texture.mapping`` when a reader stores it there (``kind`` "global" /
-        "local" / "uv3d", ``matrix`` 4x4: LuxCore's ``mapping.transformation``, pbrt's CTM at the
-        Texture statement in pbrt's world frame), else from the LuxCore / LuxRender source record."""
-        m = t.mapping or {}
-        if m.get("kind") in ("global", "local", "uv3d"):
-            return {"uv3d": "uv"}.get(m["kind"], m["kind"]), np.asarray(m.get("matrix", np.eye(4)), float)
-        src = t.source
-        if src is not None and src.format == "luxcore":
-            space = {"globalmapping3d": "global", "localmapping3d": "local"}.get(
-                first_value(src.params.get("mapping.type"), "uvmapping3d"), "uv")   # LuxCore's default: uvmapping3d
-            tr = src.params.get("mapping.transformation")
-            return space, proc.luxcore_matrix(tr.value) if tr else np.eye(4)
-        if src is not None and src.format == "luxrender":       # LuxRender 1.x: default "global"
-            word = first_value(src.params.get("coordinates"), "global")
-            opts = {k: src.params[k].value for k in ("scale", "rotate", "translate") if k in src.params
-                    and src.params[k].type in ("vector", "point", "normal", "float")}
-            if t.kind == "marble" and src.params.get("scale") is not None and \
-                    src.params["scale"].type == "float":
-                opts.pop("scale", None)         # marble's own float scale, not the mapping's vector
-            return {"local": "local", "uv": "uv"}.get(str(word), "global"), proc.luxrender_mapping_matrix(**opts)
-        return "global", np.eye(4)      # pbrt: the texture's CTM (not kept by the reader: identity)
-
     def needs_surface(self, name, seen=()) -> bool:
         t = self.tex(name)
         if t is None or name in seen:
             return False
-        if proc.is_3d(t.kind, t.params) and t.kind in proc.KINDS and self.mapping3d(t)[0] != "uv":
+        if proc.is_3d(t.kind, t.params) and t.kind in proc.KINDS and mapping3d(t)[0] != "uv":
             return True
         return any(self.needs_surface(v.name, seen + (name,)) for _, v in texture_refs(t.params))
 
@@ -176,7 +151,7 @@ class _Baker:
         return out if as_color else out @ _LUMINANCE if not is_grey(out) else out[:, 0]
 
     def points(self, t: Texture, ctx) -> np.ndarray:
-        space, m = self.mapping3d(t)
+        space, m = mapping3d(t)
         if space == "uv":
             uv = ctx["uv"]
             base = np.stack([uv[:, 0], uv[:, 1], np.zeros(len(uv))], axis=1)
@@ -416,3 +391,29 @@ def bake_for_writer(scene, path: str, report, options: dict | None, default_targ
     target = (options or {}).get("target") or default_target
     return bake_unsupported(scene, supported_kinds(target), os.path.dirname(os.path.abspath(path)),
                             options, report)
+
+
+def mapping3d(t: Texture) -> tuple:
+    """(space, matrix) of a 3D texture: space "global" / "local" / "uv"; matrix maps a point of
+    the source renderer's frame (its world, the object's local frame, or (u, v, 0)) to texture
+    space.  Read from ``Texture.mapping`` when a reader stores it there (``kind`` "global" /
+    "local" / "uv3d", ``matrix`` 4x4: LuxCore's ``mapping.transformation``, pbrt's CTM at the
+    Texture statement in pbrt's world frame), else from the LuxCore / LuxRender source record."""
+    m = t.mapping or {}
+    if m.get("kind") in ("global", "local", "uv3d"):
+        return {"uv3d": "uv"}.get(m["kind"], m["kind"]), np.asarray(m.get("matrix", np.eye(4)), float)
+    src = t.source
+    if src is not None and src.format == "luxcore":
+        space = {"globalmapping3d": "global", "localmapping3d": "local"}.get(
+            first_value(src.params.get("mapping.type"), "uvmapping3d"), "uv")   # LuxCore's default: uvmapping3d
+        tr = src.params.get("mapping.transformation")
+        return space, proc.luxcore_matrix(tr.value) if tr else np.eye(4)
+    if src is not None and src.format == "luxrender":       # LuxRender 1.x: default "global"
+        word = first_value(src.params.get("coordinates"), "global")
+        opts = {k: src.params[k].value for k in ("scale", "rotate", "translate") if k in src.params
+                and src.params[k].type in ("vector", "point", "normal", "float")}
+        if t.kind == "marble" and src.params.get("scale") is not None and \
+                src.params["scale"].type == "float":
+            opts.pop("scale", None)         # marble's own float scale, not the mapping's vector
+        return {"local": "local", "uv": "uv"}.get(str(word), "global"), proc.luxrender_mapping_matrix(**opts)
+    return "global", np.eye(4)      # pbrt: the texture's CTM (not kept by the reader: identity)

@@ -241,7 +241,7 @@ class Graph(TextureNodes, MetalNodes):
             return False
         if t.kind in ("fbm", "wrinkled", "windy"):
             try:
-                return bake._Baker.mapping3d(None, t)[0] in ("global", "local")
+                return bake.mapping3d(t)[0] in ("global", "local")
             except Exception:
                 return False
         if t.kind not in ("scale", "mix", "constant"):

@@ -204,7 +204,7 @@ class TextureNodes:
         from ..core.formulas import frames
         from ..exporters import bake
         try:
-            space, m = bake._Baker.mapping3d(None, tex)
+            space, m = bake.mapping3d(tex)
         except Exception:       # a mapping the bake does not read: the world point, unmapped
             space, m = "global", np.eye(4)
         if space == "uv":

@@ -5,7 +5,7 @@ import os
 
 from ...core.formulas import roughness as rough_f
 from ...core.formulas import textures as tex_f
-from ...core.material_forms import additive_lobes, pbrt3_additive  # noqa: F401  (re-exported: shared with Mitsuba and the Blender view)
+from ...core.material_forms import additive_lobes, additive_warning, pbrt3_additive  # noqa: F401  (re-exported: shared with Mitsuba and the Blender view)
 from ...core.scene import MATERIAL_PARAMS, Material, TextureRef
 from ...importers.luxcore import materials as rmat
 from ...importers.luxcore import textures as rtex
@@ -176,12 +176,11 @@ def _pbrt3_additive_mix(sink, scene, mat, additive, out_name, report, target):
 
 
 def warn_additive(report, mat, n, exact, target):
-    why = ": pbrt-v3 plastic's swapped Fresnel, as seen from its normals' side" if mat.source.type == "plastic" else ""
-    if n == 1.0:
-        return          # index 1: no specular lobe (F = 0), the matte alone is exact
-    report.warn("approximated-material",
-                f"pbrt-v3 {mat.source.type} {mat.name!r} written as {target} mix of matte and metal2 "
-                f"(n {n:.4g}, k 0{why})" + ("" if exact else "; Ks not grey or Kd + Ks > 1: its tint dropped, Kd clamped"))
+    """The approximated-material warning of a pbrt-v3 plastic/uber written as a Lux mix of matte
+    and metal2 (core.material_forms.additive_warning: nothing for index 1)."""
+    msg = additive_warning(mat, n, exact, target, "matte and metal2")
+    if msg:
+        report.warn("approximated-material", msg)
 
 
 def _canonical(sink, scene, mat, prefix, out_name, report):
@@ -492,11 +491,11 @@ def _texture_space(sink, prefix, t):
     (Blender's) to the source's world (for "global" only)."""
     from ...core.formulas import frames
     from ...core.formulas import procedural as proc_f
-    from ..bake import _Baker
+    from ..bake import mapping3d
     import numpy as np
     if t.kind not in proc_f.KINDS or not proc_f.is_3d(t.kind, t.params):
         return
-    space, m = _Baker.mapping3d(None, t)
+    space, m = mapping3d(t)
     if space == "global" and t.source is not None:
         try:
             m = np.asarray(m, dtype=np.float64) @ frames.world_from_blender(t.source.format) \

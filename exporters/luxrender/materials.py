@@ -418,8 +418,8 @@ def texture_space(t):
     frame gives CTM = (Lux world from Blender) (Blender from source world) M^-1 (LuxCore and
     LuxRender share the world numbers, the up-axis rotation included: M^-1).  None at the identity."""
     from ...core.formulas import frames
-    from ..bake import _Baker
-    space, m = _Baker.mapping3d(None, t)
+    from ..bake import mapping3d
+    space, m = mapping3d(t)
     try:        # a texture made in Blender (no record): Blender's world, the Lux world
         to_blender = frames.world_to_blender(t.source.format) if t.source is not None else np.eye(4)
     except Exception:

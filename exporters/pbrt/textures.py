@@ -146,8 +146,8 @@ def _texture_space(w, t, cls):
     from ...core.formulas import procedural as proc
     if cls not in proc.KINDS or not proc.is_3d(t.kind, t.params):
         return None
-    from ..bake import _Baker
-    kind, m = _Baker.mapping3d(None, t)
+    from ..bake import mapping3d
+    kind, m = mapping3d(t)
     if kind != "global":
         w.report.warn("approximated-texture", f"texture {t.name!r}: {kind} 3-D mapping written as pbrt's "
                                               "world texture space")
